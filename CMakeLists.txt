@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(geogrid_dem VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default; no -ffast-math anywhere (bitwise determinism, DESIGN.md).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+option(DEM_WERROR "Treat warnings as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(DEM_WERROR)
+  add_compile_options(-Werror)
+endif()
+# -ffp-contract=off: no fused multiply-add contraction, so the same source gives the same bits
+# whatever the target's FMA support (results must not depend on the build machine).
+add_compile_options(-ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "HDF5 found at ${HDF5_INCLUDE_DIRS} is not parallel: install libhdf5-openmpi-dev")
+endif()
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Catch2 2.13 REQUIRED)
+
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+# DESIGN.md: check METIS's idx_t width at configure time.
+file(STRINGS "${METIS_INCLUDE_DIR}/metis.h" _metis_idx REGEX "^#define IDXTYPEWIDTH")
+string(REGEX MATCH "[0-9]+" METIS_IDX_WIDTH "${_metis_idx}")
+message(STATUS "METIS idx_t width: ${METIS_IDX_WIDTH} bits")
+add_library(metis_lib INTERFACE)
+target_include_directories(metis_lib INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(metis_lib INTERFACE ${METIS_LIBRARY})
+target_compile_definitions(metis_lib INTERFACE DEM_METIS_IDX_WIDTH=${METIS_IDX_WIDTH})
+
+add_subdirectory(core)
+add_subdirectory(parallel)
+add_subdirectory(io)
+add_subdirectory(cases)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

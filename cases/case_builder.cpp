@@ -1,0 +1,149 @@
+#include "cases/case_builder.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/counter_rng.hpp"
+#include "core/packing.hpp"
+#include "core/tri_mesh.hpp"
+#include "io/lammps_data.hpp"
+#include "io/mesh_reader.hpp"
+
+namespace dem::cases {
+
+using core::InputError;
+using core::str;
+using core::Vec3;
+
+namespace {
+
+core::Wall make_wall(const io::WallConfig& w, const std::vector<core::Material>& materials) {
+  core::Wall wall;
+  wall.name = w.name;
+  wall.material = core::find_material(materials, w.material);
+  wall.origin = w.point;
+  wall.normal = w.normal;
+  wall.velocity = w.velocity;
+  if (w.type == "plane") {
+    wall.kind = core::WallKind::kPlane;
+  } else if (w.type == "cylinder") {
+    wall.kind = core::WallKind::kCylinder;
+    wall.radius = w.radius;
+    wall.axial_lo = w.axial_lo;
+    wall.axial_hi = w.axial_hi;
+    wall.inside = w.inside;
+    wall.radial_velocity = w.radial_velocity;
+  } else {
+    wall.kind = core::WallKind::kMesh;
+    io::TriangleSoup soup;
+    try {
+      soup = io::read_triangle_mesh(w.mesh_file);
+    } catch (const InputError& e) {
+      throw InputError(str(w.where, ".file: ", e.what()));
+    }
+    for (auto& tri : soup)
+      for (Vec3& v : tri) v *= w.mesh_scale;
+    auto mesh = std::make_shared<core::TriMesh>(core::build_tri_mesh(soup, w.mesh_file));
+    if (w.require_closed && !core::is_closed(*mesh))
+      throw InputError(str(w.where, ".file: mesh ", w.mesh_file,
+                           " is not closed (every edge must join exactly two consistently "
+                           "oriented triangles); fix the mesh or set require_closed = false"));
+    wall.mesh = std::move(mesh);
+  }
+  wall.mark_rebuild();
+  return wall;
+}
+
+std::vector<core::SphereSeed> generate(const io::BodyGroupConfig& g, std::vector<Vec3>* velocities) {
+  if (g.type == "lattice") {
+    core::LatticeSpec spec{g.region, g.radius, g.spacing, g.jitter, g.count, g.seed};
+    auto out = core::lattice_packing(spec);
+    if (out.empty())
+      throw InputError(str(g.where, ": the lattice region holds no sphere of radius ", g.radius,
+                           " (region smaller than one diameter)"));
+    if (g.count > 0 && static_cast<std::int64_t>(out.size()) < g.count)
+      throw InputError(str(g.where, ": the lattice region holds only ", out.size(), " of count = ",
+                           g.count, " spheres; enlarge the region or reduce the spacing"));
+    return out;
+  }
+  if (g.type == "random") {
+    core::RandomPackSpec spec{g.region, g.radius_min, g.radius_max, g.count, 0, g.seed};
+    auto out = core::random_packing(spec);
+    if (static_cast<std::int64_t>(out.size()) < g.count)
+      throw InputError(str(g.where, ": random packing placed only ", out.size(), " of count = ",
+                           g.count, " non-overlapping spheres in the region; enlarge the region "
+                           "or lower count (a random packing reaches a solid fraction of ~0.3)"));
+    return out;
+  }
+  const io::LammpsData data = io::read_lammps_data(g.file);
+  if (data.spheres.empty()) throw InputError(str(g.where, ": ", g.file, " holds no atoms"));
+  std::vector<core::SphereSeed> out;
+  for (const io::SphereRecord& r : data.spheres) {
+    if (!(r.diameter > 0.0))
+      throw InputError(str(g.file, ": atom ", r.id, " has diameter ", r.diameter, " (must be > 0)"));
+    out.push_back({r.x, 0.5 * r.diameter});
+    velocities->push_back(r.v);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<core::Material> stage_materials(const io::CaseConfig& c, const io::StageConfig& s) {
+  std::vector<core::Material> materials = c.materials;
+  for (const auto& [name, props] : s.material_overrides) {
+    core::Material& m = materials[core::find_material(materials, name)];
+    for (const auto& [key, value] : props) {
+      if (key == "friction") m.friction = value;
+      else if (key == "emod") m.emod = value;
+      else if (key == "kratio") m.kratio = value;
+      else if (key == "damp_normal") m.damp_normal = value;
+      else if (key == "damp_shear") m.damp_shear = value;
+      else if (key == "local_damping") m.local_damping = value;
+    }
+  }
+  return materials;
+}
+
+core::State build_state(const io::CaseConfig& c) {
+  core::State s;
+  s.materials = c.materials;
+  s.pair_overrides = c.pairs;
+  s.laws.build(s.materials, s.pair_overrides);
+  for (const io::WallConfig& w : c.walls) s.walls.push_back(make_wall(w, s.materials));
+  core::Gid next_gid = 1;
+  for (const io::BodyGroupConfig& g : c.bodies) {
+    std::vector<Vec3> velocities;
+    const auto seeds = generate(g, &velocities);
+    const int mat = core::find_material(s.materials, g.material);
+    const double rho = s.materials[mat].density;
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      const double r = seeds[k].r;
+      const double mass = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double inertia = 0.4 * mass * r * r;
+      const std::size_t b = s.bodies.append(next_gid++, seeds[k].x, mass, Vec3::Constant(inertia),
+                                            r, core::kSphereTemplate, mat);
+      s.bodies.v[b] = velocities.empty() ? g.velocity : velocities[k];
+      for (int c = 0; c < 3 && g.velocity_spread > 0.0; ++c)
+        s.bodies.v[b][c] += g.velocity_spread *
+            (2.0 * core::counter_uniform(g.seed, core::kPurposeVelocity, s.bodies.gid[b], c) - 1.0);
+      s.bodies.dof[b] = g.fixed_dofs;
+    }
+  }
+  s.bodies.n_owned = s.bodies.size();
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    for (const core::Wall& w : s.walls)
+      if (w.kind == core::WallKind::kPlane &&
+          (s.bodies.x[b] - w.origin).dot(w.normal) < 0.0)
+        throw InputError(str(c.file, ": body ", s.bodies.gid[b], " at (", s.bodies.x[b].transpose(),
+                             ") starts behind plane wall '", w.name,
+                             "' (walls push along their normal); move the region or the wall"));
+  s.gravity = c.gravity;
+  s.skin = c.skin;
+  s.dt_control.automatic = c.dt_auto;
+  s.dt_control.safety = c.dt_safety;
+  s.dt_control.fixed_dt = c.dt;
+  return s;
+}
+
+}  // namespace dem::cases

@@ -1,0 +1,56 @@
+// The `dem` executable: `dem run CASE.toml [--out DIR] [--set key=value ...]` and
+// `dem check CASE.toml` (DESIGN.md "Command line"). Exit codes: 0 success, 2 bad input
+// (config, mesh, data file, command line), 1 runtime fault.
+#include <mpi.h>
+
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "cases/run_case.hpp"
+#include "core/errors.hpp"
+
+namespace {
+
+int run_main(int argc, char** argv, int rank) {
+  CLI::App app{"dem: MPI-parallel DEM for geogrid-reinforced granular soil"};
+  app.require_subcommand(1);
+  dem::cases::RunOptions options;
+  CLI::App* run = app.add_subcommand("run", "run a case");
+  run->add_option("case", options.config_path, "case file (TOML)")->required();
+  run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
+  run->add_option("--set", options.overrides, "override a config value: key=value (repeatable)");
+  run->add_flag("--quiet", options.quiet, "no progress lines");
+  CLI::App* check = app.add_subcommand("check", "validate a case and print its parameters");
+  check->add_option("case", options.config_path, "case file (TOML)")->required();
+  check->add_option("--set", options.overrides, "override a config value: key=value (repeatable)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (rank == 0) app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  try {
+    if (run->parsed()) dem::cases::run_case(options, MPI_COMM_WORLD);
+    else dem::cases::check_case(options, MPI_COMM_WORLD);
+  } catch (const dem::core::InputError& e) {
+    if (rank == 0) std::fprintf(stderr, "dem: input error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem: error on rank %d: %s\n", rank, e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const int code = run_main(argc, argv, rank);
+  if (code == 1) MPI_Abort(MPI_COMM_WORLD, 1);  // a fault on one rank must not leave others waiting
+  MPI_Finalize();
+  return code;
+}

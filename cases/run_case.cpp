@@ -1,0 +1,106 @@
+#include "cases/run_case.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "cases/case_builder.hpp"
+#include "cases/stage_loop.hpp"
+#include "cases/summary.hpp"
+#include "io/case_config.hpp"
+#include "parallel/mpi_collectives.hpp"
+#include "parallel/single_rank_halo.hpp"
+
+namespace dem::cases {
+
+using core::InputError;
+using core::str;
+
+namespace {
+
+std::unique_ptr<core::Halo> make_halo(core::Collectives& col) {
+  if (col.size() != 1)
+    throw InputError(str("this build runs on one rank only (got ", col.size(),
+                         "); the MPI domain decomposition is not built yet: use mpirun -np 1"));
+  return std::make_unique<par::SingleRankHalo>();
+}
+
+// Builds and validates everything a run needs; throws InputError before any output exists.
+struct Prepared {
+  io::CaseConfig config;
+  core::State state;
+};
+
+Prepared prepare(const RunOptions& o, core::Collectives& col, core::Halo& halo) {
+  Prepared p{io::read_case_config(o.config_path, o.overrides), {}};
+  p.state = build_state(p.config);
+  core::rebuild(p.state, halo, col);
+  if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
+    throw InputError(str(o.config_path, ": key 'numerics.dt' = ", p.config.dt,
+                         ": exceeds the critical time step estimate ", p.state.dt_critical,
+                         " s (PFC rule sqrt(m/k) over the initial contacts); lower it, use "
+                         "dt = \"auto\", or set numerics.allow_dt_above_critical = true"));
+  return p;
+}
+
+}  // namespace
+
+void check_case(const RunOptions& o, MPI_Comm comm) {
+  par::MpiCollectives col(comm);
+  auto halo = make_halo(col);
+  Prepared p = prepare(o, col, *halo);
+  if (col.rank() == 0) {
+    std::printf("%s: valid\n", o.config_path.c_str());
+    std::printf("%s\n", resolved_parameters(p.config, p.state).dump(2).c_str());
+  }
+}
+
+void run_case(const RunOptions& o, MPI_Comm comm) {
+  const auto start = std::chrono::steady_clock::now();
+  par::MpiCollectives col(comm);
+  auto halo = make_halo(col);
+  Prepared p = prepare(o, col, *halo);
+  const bool root = col.rank() == 0;
+  const std::filesystem::path out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
+  if (root) std::filesystem::create_directories(out);
+  MPI_Barrier(comm);
+
+  io::SeriesWriter series;
+  series.open(out / "series.csv", series_columns(p.state), root);
+  std::unique_ptr<io::SnapshotWriter> snapshots;
+  if (p.config.output.snapshots) snapshots = std::make_unique<io::SnapshotWriter>(comm, out);
+  core::StageTimers timers;
+  RunContext run{p.config, p.state, *halo, col, timers, series, snapshots.get(), root && !o.quiet};
+  if (run.verbose)
+    std::printf("case %s: %zu bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
+                p.config.name.c_str(), p.state.bodies.size(), p.state.walls.size(),
+                p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
+  write_snapshot(run);
+  std::vector<StageResult> results;
+  for (const io::StageConfig& stage : p.config.stages) {
+    results.push_back(run_stage(run, stage));
+    const StageResult& r = results.back();
+    if (run.verbose)
+      std::printf("[%s] done: %lld steps, %.6g s simulated, %.2f s wall, ended by %s, ratio %.3g\n",
+                  r.name.c_str(), static_cast<long long>(r.steps), r.time, r.wall_seconds,
+                  r.end_reason.c_str(), r.final.unbalanced_ratio);
+  }
+  write_snapshot(run);
+  const double wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  const std::int64_t rss_kb = col.sum(usage.ru_maxrss);
+  const nlohmann::json summary =
+      make_summary(p.config, p.state, results, timers, col, wall_seconds, rss_kb);
+  if (root) {
+    io::write_json_atomically(out / "summary.json", summary);
+    if (run.verbose) print_timer_table(summary);
+  }
+}
+
+}  // namespace dem::cases

@@ -1,0 +1,135 @@
+#include "cases/stage_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "cases/case_builder.hpp"
+
+namespace dem::cases {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void apply_stage(RunContext& run, const io::StageConfig& stage) {
+  core::State& s = run.state;
+  s.materials = stage_materials(run.config, stage);
+  s.laws.build(s.materials, s.pair_overrides);
+  s.local_damping_override = stage.local_damping.value_or(-1.0);
+  s.gravity = stage.gravity.value_or(run.config.gravity);
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const auto it = stage.wall_velocities.find(s.walls[w].name);
+    s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second
+                                                            : run.config.walls[w].velocity;
+  }
+  s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
+}
+
+void write_series_row(RunContext& run, const std::string&, const core::Measures& m) {
+  const core::State& s = run.state;
+  std::vector<double> row{static_cast<double>(s.step), s.time, s.dt, m.kinetic_energy,
+                          m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
+                          static_cast<double>(m.contacts), static_cast<double>(m.wall_contacts),
+                          m.coordination};
+  for (const core::Wall& w : s.walls)
+    for (int c = 0; c < 3; ++c) row.push_back(w.force[c]);
+  run.series.row(row);
+}
+
+void print_progress(const RunContext& run, const io::StageConfig& stage, std::int64_t steps,
+                    double stage_time, double seconds, double ratio) {
+  const double rate = seconds > 0.0 ? steps / seconds : 0.0;
+  double fraction = 0.0;
+  if (stage.max_steps > 0) fraction = std::max(fraction, double(steps) / stage.max_steps);
+  if (stage.max_time > 0.0) fraction = std::max(fraction, stage_time / stage.max_time);
+  const double eta = fraction > 0.0 ? seconds * (1.0 - fraction) / fraction : 0.0;
+  std::printf("[%s] step %lld  t = %.6g s  %.0f steps/s  ratio %.3g  ETA %.0f s (upper bound)\n",
+              stage.name.c_str(), static_cast<long long>(run.state.step), run.state.time, rate,
+              ratio, eta);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+std::vector<std::string> series_columns(const core::State& s) {
+  std::vector<std::string> c{"step", "time", "dt", "kinetic_energy", "unbalanced_ratio",
+                             "mean_contact_force", "max_contact_force", "contacts",
+                             "wall_contacts", "coordination"};
+  for (const core::Wall& w : s.walls)
+    for (const char* axis : {"_fx", "_fy", "_fz"}) c.push_back(w.name + axis);
+  return c;
+}
+
+void write_snapshot(RunContext& run) {
+  if (!run.snapshots) return;
+  const core::State& s = run.state;
+  const core::PebbleStore& pb = s.pebbles;
+  const std::size_t n = pb.n_owned;
+  std::vector<std::int64_t> gid(n);
+  std::vector<double> x(3 * n), r(n), v(3 * n), w(3 * n), angle(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int b = pb.body[i];
+    gid[i] = s.bodies.gid[b];
+    r[i] = pb.r[i];
+    const core::Quat& q = s.bodies.q[b];
+    angle[i] = 2.0 * std::acos(std::min(1.0, std::fabs(q.w()))) * 180.0 / M_PI;
+    for (int c = 0; c < 3; ++c) {
+      x[3 * i + c] = pb.x[i][c];
+      v[3 * i + c] = s.bodies.v[b][c];
+      w[3 * i + c] = s.bodies.w[b][c];
+    }
+  }
+  run.snapshots->write({gid, x, r, v, w, angle}, s.step, s.time);
+}
+
+StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
+  core::State& s = run.state;
+  apply_stage(run, stage);
+  StageResult result;
+  result.name = stage.name;
+  const auto start = Clock::now();
+  auto last_print = start;
+  const io::OutputConfig& out = run.config.output;
+  double ratio = std::numeric_limits<double>::infinity();
+  for (;;) {
+    core::advance(s, run.halo, run.collectives, run.timers);
+    ++result.steps;
+    result.time += s.dt;
+    const bool series_due = s.step % out.series_interval == 0;
+    const bool ratio_due = stage.stop_ratio > 0.0 && result.steps >= stage.min_steps &&
+                           result.steps % stage.check_interval == 0;
+    if (series_due || ratio_due) {
+      const core::Measures m = core::measure(s, run.collectives);
+      ratio = m.unbalanced_ratio;
+      if (series_due) write_series_row(run, stage.name, m);
+      if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
+        result.end_reason = "stop_ratio";
+        break;
+      }
+    }
+    if (out.snapshot_interval > 0 && s.step % out.snapshot_interval == 0) write_snapshot(run);
+    if (stage.max_steps > 0 && result.steps >= stage.max_steps) {
+      result.end_reason = "max_steps";
+      break;
+    }
+    if (stage.max_time > 0.0 && result.time >= stage.max_time) {
+      result.end_reason = "max_time";
+      break;
+    }
+    if (run.verbose) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_print).count() >= out.progress_seconds) {
+        print_progress(run, stage, result.steps, result.time,
+                       std::chrono::duration<double>(now - start).count(), ratio);
+        last_print = now;
+      }
+    }
+  }
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.final = core::measure(s, run.collectives);
+  run.series.flush();
+  return result;
+}
+
+}  // namespace dem::cases

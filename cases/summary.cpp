@@ -1,0 +1,105 @@
+#include "cases/summary.hpp"
+
+#include <cstdio>
+
+namespace dem::cases {
+
+using nlohmann::json;
+
+namespace {
+json vec(const core::Vec3& v) { return json::array({v[0], v[1], v[2]}); }
+
+json measures_json(const core::Measures& m) {
+  return {{"bodies", m.bodies},
+          {"contacts", m.contacts},
+          {"wall_contacts", m.wall_contacts},
+          {"kinetic_energy", m.kinetic_energy},
+          {"unbalanced_ratio", std::isfinite(m.unbalanced_ratio) ? json(m.unbalanced_ratio) : json(nullptr)},
+          {"mean_contact_force", m.mean_contact_force},
+          {"max_contact_force", m.max_contact_force},
+          {"coordination", m.coordination},
+          {"max_speed", m.max_speed}};
+}
+}  // namespace
+
+json resolved_parameters(const io::CaseConfig& c, const core::State& s) {
+  json materials = json::array();
+  for (const core::Material& m : c.materials)
+    materials.push_back({{"name", m.name}, {"wall", m.is_wall}, {"density", m.density},
+                         {"emod", m.emod}, {"kratio", m.kratio}, {"friction", m.friction},
+                         {"damp_normal", m.damp_normal}, {"damp_shear", m.damp_shear},
+                         {"dashpot_mode", m.dashpot_mode},
+                         {"normal_force", m.normal_mode == core::NormalForceMode::kAbsolute ? "absolute" : "incremental"},
+                         {"local_damping", m.local_damping}});
+  return {{"case", c.name},
+          {"config", c.file},
+          {"bodies", s.bodies.size()},
+          {"walls", s.walls.size()},
+          {"dt_mode", c.dt_auto ? "auto" : "fixed"},
+          {"dt", s.dt},
+          {"dt_critical_estimate", s.dt_critical},
+          {"dt_safety", c.dt_safety},
+          {"skin", c.skin},
+          {"gravity", vec(c.gravity)},
+          {"integrator", "leapfrog (PFC central difference), half-step velocities"},
+          {"materials", materials}};
+}
+
+json make_summary(const io::CaseConfig& c, const core::State& s,
+                  const std::vector<StageResult>& stages, const core::StageTimers& timers,
+                  core::Collectives& col, double wall_seconds, std::int64_t peak_rss_kb) {
+  json j;
+  j["case"] = c.name;
+  j["ranks"] = col.size();
+  j["steps"] = s.step;
+  j["time"] = s.time;
+  j["wall_seconds"] = col.max(wall_seconds);
+  j["peak_rss_kb"] = peak_rss_kb;
+  j["rebuilds"] = s.rebuilds;
+  j["state_hash"] = core::state_hash(s, col);
+  j["parameters"] = resolved_parameters(c, s);
+  json st = json::array();
+  std::int64_t timed_steps = 0;
+  double timed_seconds = 0.0;
+  for (const StageResult& r : stages) {
+    st.push_back({{"name", r.name}, {"steps", r.steps}, {"time", r.time},
+                  {"wall_seconds", col.max(r.wall_seconds)}, {"end_reason", r.end_reason},
+                  {"final", measures_json(r.final)}});
+    for (const io::StageConfig& sc : c.stages)
+      if (sc.name == r.name && sc.timed) timed_steps += r.steps, timed_seconds += col.max(r.wall_seconds);
+  }
+  j["stages"] = st;
+  if (timed_steps > 0) {
+    j["timed_steps"] = timed_steps;
+    j["timed_seconds"] = timed_seconds;
+    j["bodies_steps_per_second"] = static_cast<double>(timed_steps) * s.bodies.size() / timed_seconds;
+  }
+  j["final"] = stages.empty() ? json(nullptr) : measures_json(stages.back().final);
+  json walls = json::array();
+  for (const core::Wall& w : s.walls)
+    walls.push_back({{"name", w.name}, {"force", vec(w.force)}, {"torque", vec(w.torque)},
+                     {"origin", vec(w.origin)}});
+  j["walls"] = walls;
+  json table = json::object();
+  for (int k = 0; k < static_cast<int>(core::Stage::kCount); ++k) {
+    const double t = timers.seconds[k];
+    const double sum_t = static_cast<double>(col.sum(static_cast<std::int64_t>(t * 1e9))) * 1e-9;
+    table[std::string(core::stage_name(static_cast<core::Stage>(k)))] = {
+        {"min", col.min(t)}, {"avg", sum_t / col.size()}, {"max", col.max(t)}};
+  }
+  j["timers"] = table;
+  return j;
+}
+
+void print_timer_table(const json& summary) {
+  std::printf("%-14s %10s %10s %10s\n", "stage", "min s", "avg s", "max s");
+  for (const auto& [name, t] : summary["timers"].items())
+    std::printf("%-14s %10.3f %10.3f %10.3f\n", name.c_str(), t["min"].get<double>(),
+                t["avg"].get<double>(), t["max"].get<double>());
+  std::printf("state_hash %s  steps %lld  wall %.2f s\n",
+              summary["state_hash"].get<std::string>().c_str(),
+              static_cast<long long>(summary["steps"].get<std::int64_t>()),
+              summary["wall_seconds"].get<double>());
+}
+
+}  // namespace dem::cases

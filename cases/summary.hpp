@@ -1,0 +1,18 @@
+// summary.json: the resolved parameters, the result of every stage, the final measures and wall
+// reactions, the state hash, the per-stage timer table (min/avg/max over ranks) and run figures
+// (steps, ranks, wall_seconds, peak memory). Keys are stable: tests and benchmarks read them.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "cases/stage_loop.hpp"
+
+namespace dem::cases {
+
+nlohmann::json resolved_parameters(const io::CaseConfig& config, const core::State& state);
+nlohmann::json make_summary(const io::CaseConfig& config, const core::State& state,
+                            const std::vector<StageResult>& stages,
+                            const core::StageTimers& timers, core::Collectives& collectives,
+                            double wall_seconds, std::int64_t peak_rss_kb);
+void print_timer_table(const nlohmann::json& summary);
+
+}  // namespace dem::cases

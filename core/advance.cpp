@@ -1,0 +1,183 @@
+#include "core/advance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/forces.hpp"
+#include "core/integrator.hpp"
+
+namespace dem::core {
+
+std::string_view stage_name(Stage s) {
+  static constexpr std::array<std::string_view, static_cast<int>(Stage::kCount)> names{
+      "rebuild", "ghost_update", "pebbles", "pair_forces", "wall_forces", "gather",
+      "wall_reduce", "fault_check", "integrate"};
+  return names[static_cast<int>(s)];
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class ScopedStage {
+ public:
+  ScopedStage(StageTimers& t, Stage s) : timers_(t), stage_(s), start_(Clock::now()) {}
+  ~ScopedStage() {
+    timers_.add(stage_, std::chrono::duration<double>(Clock::now() - start_).count());
+  }
+
+ private:
+  StageTimers& timers_;
+  Stage stage_;
+  Clock::time_point start_;
+};
+
+// Owned bodies in cell order, so that neighbours in space are neighbours in memory.
+void sort_owned_bodies(State& s) {
+  BodyStore& bd = s.bodies;
+  if (bd.n_owned < 2) return;
+  CellGrid grid;
+  double r_max = 0.0;
+  for (std::size_t b = 0; b < bd.n_owned; ++b)
+    r_max = std::max(r_max, bd.scale[b] * s.templates[bd.tmpl[b]].bounding_radius);
+  grid.build(bd.x, bd.n_owned, 2.0 * r_max + s.skin, 4 * bd.n_owned);
+  std::vector<std::size_t> order(grid.items().begin(), grid.items().end());
+  for (std::size_t g = bd.n_owned; g < bd.size(); ++g) order.push_back(g);
+  bd.permute(order);
+}
+
+double max_pebble_displacement(const State& s) {
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < s.pebbles.n_owned; ++i)
+    d2 = std::max(d2, (s.pebbles.x[i] - s.pebble_x_rebuild[i]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+}  // namespace
+
+double estimate_critical_dt(const State& s, Collectives& collectives) {
+  const BodyStore& bd = s.bodies;
+  const PebbleStore& pb = s.pebbles;
+  std::vector<double> k_tran(bd.n_owned, 0.0), k_rot(bd.n_owned, 0.0);
+  // Shear springs act at lever r (pebble radius); every spring also at the pebble's offset from
+  // the body centre (clumps).
+  auto add = [&](int i, double kn, double ks) {
+    const std::size_t b = pb.body[i];
+    if (b >= bd.n_owned) return;
+    const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
+    k_tran[b] += kn + ks;
+    k_rot[b] += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
+  };
+  for (std::size_t i = 0; i < pb.size(); ++i) {
+    for (int p = s.pairs.first[i]; p < s.pairs.first[i + 1]; ++p) {
+      const int j = s.pairs.partner[p];
+      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
+      const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
+      add(static_cast<int>(i), kn, kn * law.inv_kratio);
+      add(j, kn, kn * law.inv_kratio);
+    }
+  }
+  for (std::size_t e = 0; e < s.wall_contacts.size(); ++e) {
+    const int i = s.wall_contacts.pebble[e];
+    const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
+    const double kn = linear_kn_wall(law.emod, pb.r[i]);
+    add(i, kn, kn * law.inv_kratio);
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    if (bd.dof[b] == kFixAll) continue;
+    double kt = k_tran[b], kr = k_rot[b];
+    if (kt == 0.0) {  // no neighbour yet: assume one wall-type contact of its own material
+      const int i = pb.body_first[b];
+      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[i]);
+      const double kn = linear_kn_wall(law.emod, pb.r[i]);
+      kt = kn * (1.0 + law.inv_kratio);
+      kr = kn * law.inv_kratio * pb.r[i] * pb.r[i];
+    }
+    const double i_min = bd.inertia[b].minCoeff();
+    dt = std::min(dt, std::sqrt(bd.mass[b] / kt));
+    if (kr > 0.0) dt = std::min(dt, std::sqrt(i_min / kr));
+  }
+  return collectives.min(dt);
+}
+
+void rebuild(State& s, Halo& halo, Collectives& collectives) {
+  const bool had_lists = !s.pairs.first.empty();
+  std::vector<KeyedHistory> saved;
+  std::vector<KeyedWallHistory> saved_walls;
+  if (had_lists) {
+    saved = save_histories(s.pairs, s.pebbles);
+    saved_walls = save_wall_histories(s.wall_contacts, s.pebbles);
+  }
+  halo.migrate(s);
+  sort_owned_bodies(s);
+  halo.exchange_ghosts(s);
+  layout_pebbles(s.pebbles, s.bodies, s.templates);
+  build_pair_list(s.pairs, s.pebbles, s.skin, s.grid);
+  build_gather_lists(s.pairs, s.pebbles, s.bodies.n_owned);
+  build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, s.skin);
+  if (had_lists) {
+    restore_histories(s.pairs, s.pebbles, saved);
+    restore_wall_histories(s.wall_contacts, s.pebbles, std::move(saved_walls));
+  }
+  s.pebble_x_rebuild.assign(s.pebbles.x.begin(), s.pebbles.x.begin() + s.pebbles.n_owned);
+  for (Wall& w : s.walls) w.mark_rebuild();
+  s.dt_critical = estimate_critical_dt(s, collectives);
+  if (s.dt_control.automatic) {
+    s.dt = s.dt_control.safety * s.dt_critical;
+  } else {
+    s.dt = s.dt_control.fixed_dt;
+  }
+  if (s.dt_prev == 0.0) s.dt_prev = s.dt;
+  s.force_rebuild = false;
+  ++s.rebuilds;
+}
+
+void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers) {
+  {
+    ScopedStage t(timers, Stage::kPebbles);
+    update_pebble_positions(s.pebbles, s.bodies, s.templates, 0, s.bodies.n_owned);
+  }
+  double wall_moved = 0.0;
+  for (const Wall& w : s.walls) wall_moved = std::max(wall_moved, w.moved_since_rebuild());
+  const double moved = collectives.max(max_pebble_displacement(s));
+  if (s.force_rebuild || moved > 0.5 * s.skin || wall_moved > 0.5 * s.skin) {
+    ScopedStage t(timers, Stage::kRebuild);
+    rebuild(s, halo, collectives);
+  } else {
+    ScopedStage t(timers, Stage::kGhostUpdate);
+    halo.update_ghosts(s);
+    update_pebble_positions(s.pebbles, s.bodies, s.templates, s.bodies.n_owned, s.bodies.size());
+  }
+  {
+    ScopedStage t(timers, Stage::kPairForces);
+    compute_pair_forces(s);
+  }
+  {
+    ScopedStage t(timers, Stage::kWallForces);
+    compute_wall_forces(s);
+  }
+  {
+    ScopedStage t(timers, Stage::kGather);
+    gather_forces(s);
+  }
+  {
+    ScopedStage t(timers, Stage::kWallReduce);
+    reduce_wall_reactions(s, collectives);
+  }
+  {
+    ScopedStage t(timers, Stage::kFaultCheck);
+    collectives.throw_if_any(s.faults);
+  }
+  {
+    ScopedStage t(timers, Stage::kIntegrate);
+    integrate(s);
+    for (Wall& w : s.walls) w.advance(s.dt);
+  }
+  s.time += s.dt;
+  s.dt_prev = s.dt;
+  ++s.step;
+}
+
+}  // namespace dem::core

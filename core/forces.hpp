@@ -1,0 +1,18 @@
+// Pass 1 (pair forces into slots) and pass 2 (canonical gather) of the time step
+// (DESIGN.md "One time step"), and the wall reactions.
+#pragma once
+#include "core/interfaces.hpp"
+#include "core/state.hpp"
+
+namespace dem::core {
+
+// Pass 1: every pebble pair of the list; a touching pair writes its force and contact point.
+void compute_pair_forces(State& state);
+// Pass 1 for walls: every (owned pebble, wall) entry; matches touches to their histories.
+void compute_wall_forces(State& state);
+// Pass 2: each owned body sums its slots in canonical order, then gravity. Fills bodies.f, .t.
+void gather_forces(State& state);
+// Exact global reaction force, torque and contact stiffness of every wall.
+void reduce_wall_reactions(State& state, Collectives& collectives);
+
+}  // namespace dem::core

@@ -1,0 +1,42 @@
+// The two interfaces through which core/ talks to other ranks (implemented in parallel/).
+// Collectives: global reductions. Every quantity that feeds back into the dynamics or a decision
+// (wall forces, unbalanced-force ratio, energies, max displacement, stop conditions) is reduced
+// exactly (ExactSum limbs, max/min), so it has the same bits on any rank count.
+// Halo: ownership and ghosts. migrate() moves bodies whose centre left this rank's region (with
+// their histories); exchange_ghosts() builds new send lists and appends ghosts after the owned
+// bodies; update_ghosts() refreshes ghost poses and velocities on the steps in between.
+#pragma once
+#include <cstdint>
+#include <span>
+
+#include "core/errors.hpp"
+#include "core/exact_sum.hpp"
+
+namespace dem::core {
+
+struct State;
+
+class Collectives {
+ public:
+  virtual ~Collectives() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  virtual bool any(bool local) = 0;
+  virtual double max(double local) = 0;
+  virtual double min(double local) = 0;
+  virtual std::int64_t sum(std::int64_t local) = 0;
+  virtual std::uint64_t sum_wrapping(std::uint64_t local) = 0;  // modulo 2^64 (hashes)
+  virtual void sum_exact(std::span<ExactSum> sums) = 0;  // in place
+  // Throws RuntimeFault on every rank if any rank raised a fault (message of the lowest rank).
+  virtual void throw_if_any(const FaultFlags& faults) = 0;
+};
+
+class Halo {
+ public:
+  virtual ~Halo() = default;
+  virtual void migrate(State& state) = 0;
+  virtual void exchange_ghosts(State& state) = 0;
+  virtual void update_ghosts(State& state) = 0;
+};
+
+}  // namespace dem::core

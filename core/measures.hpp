@@ -1,0 +1,35 @@
+// Global measurements of the state, all reduced exactly (same bits on any rank count):
+// kinetic energy, PFC's unbalanced-force ratio (mean unbalanced body force / mean contact force,
+// the paper's equilibrium criterion, 1e-5), mean and max contact force, contact counts and the
+// coordination number. A contact between two pebbles is counted once, on the rank that owns the
+// pebble with the lower key; a wall contact on the owner of its pebble.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "core/interfaces.hpp"
+#include "core/state.hpp"
+
+namespace dem::core {
+
+struct Measures {
+  std::int64_t bodies = 0;          // free (not fully fixed) bodies
+  std::int64_t contacts = 0;        // touching pebble pairs
+  std::int64_t wall_contacts = 0;   // touching pebble-wall contacts
+  double kinetic_energy = 0.0;      // translational + rotational, J (half-step velocities)
+  double mean_unbalanced_force = 0.0;
+  double mean_contact_force = 0.0;  // over pebble-pebble and pebble-wall contacts
+  double max_contact_force = 0.0;
+  double unbalanced_ratio = 0.0;    // mean unbalanced / mean contact force (inf without contacts)
+  double coordination = 0.0;        // 2 * contacts / bodies
+  double max_speed = 0.0;
+};
+
+Measures measure(const State& state, Collectives& collectives);
+
+// Hash of the full state of every body (gid, position, orientation, velocity, angular velocity,
+// exact bits), combined order-independently, so it equals the hash of the records sorted by
+// global id and is the same on any rank count (DESIGN.md invariant 2).
+std::string state_hash(const State& state, Collectives& collectives);
+
+}  // namespace dem::core

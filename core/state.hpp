@@ -1,0 +1,53 @@
+// The simulation state of one rank: bodies (owned, then ghosts), pebbles, templates, materials,
+// walls, neighbour lists with contact histories, and the clock. core/ functions act on it; the
+// time step itself is advance() (core/advance.hpp).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/body_store.hpp"
+#include "core/cell_grid.hpp"
+#include "core/clump_template.hpp"
+#include "core/errors.hpp"
+#include "core/material.hpp"
+#include "core/pair_list.hpp"
+#include "core/pebble_store.hpp"
+#include "core/wall_contact_list.hpp"
+#include "core/walls.hpp"
+
+namespace dem::core {
+
+struct TimeStepControl {
+  bool automatic = true;    // dt = safety * critical estimate, renewed at every rebuild
+  double safety = 0.5;
+  double fixed_dt = 0.0;    // used when !automatic
+};
+
+struct State {
+  BodyStore bodies;
+  PebbleStore pebbles;
+  std::vector<ClumpTemplate> templates{sphere_template()};
+  std::vector<Material> materials;
+  std::vector<PairOverride> pair_overrides;
+  ContactLawTable laws;
+  std::vector<Wall> walls;
+  PairList pairs;
+  WallContactList wall_contacts;
+  CellGrid grid;
+  std::vector<Vec3> pebble_x_rebuild;  // owned pebble positions at the last rebuild
+
+  Vec3 gravity = Vec3::Zero();
+  double skin = 0.0;
+  double local_damping_override = -1.0;  // < 0: each material's own alpha
+  TimeStepControl dt_control;
+  double dt = 0.0;
+  double dt_prev = 0.0;  // step before (leapfrog with a variable step)
+  double dt_critical = 0.0;
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::int64_t rebuilds = 0;
+  bool force_rebuild = true;
+  FaultFlags faults;
+};
+
+}  // namespace dem::core

@@ -1,0 +1,92 @@
+// The parsed, validated case configuration (the TOML schema of docs/CONFIG.md), in SI units.
+// Produced by read_case_config(); every value here has passed its range check, so the case
+// builder only turns it into a State.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/material.hpp"
+#include "core/packing.hpp"
+#include "core/types.hpp"
+
+namespace dem::io {
+
+struct WallConfig {
+  std::string name;
+  std::string type;  // plane | cylinder | mesh
+  std::string material;
+  core::Vec3 point = core::Vec3::Zero();   // plane point / cylinder axis point / mesh translation
+  core::Vec3 normal = core::Vec3::UnitZ(); // plane normal / cylinder axis
+  double radius = 0.0;
+  double axial_lo = -1e300, axial_hi = 1e300;
+  bool inside = true;
+  std::string mesh_file;  // resolved path
+  double mesh_scale = 1.0;
+  bool require_closed = false;
+  core::Vec3 velocity = core::Vec3::Zero();
+  double radial_velocity = 0.0;
+  std::string where;  // FILE:LINE of the [[walls]] entry, for messages of the case builder
+};
+
+struct BodyGroupConfig {
+  std::string type;  // lattice | random | file
+  std::string material;
+  core::BoxRegion region{};
+  double radius = 0.0, radius_min = 0.0, radius_max = 0.0;
+  double spacing = 0.0, jitter = 0.0;
+  std::int64_t count = -1;
+  std::string file;  // LAMMPS data file (type = file)
+  std::uint64_t seed = 1;
+  core::Vec3 velocity = core::Vec3::Zero();
+  double velocity_spread = 0.0;  // each component + uniform(-spread, spread), m/s
+  std::uint8_t fixed_dofs = 0;
+  std::string where;  // FILE:LINE of the [[bodies]] entry
+};
+
+struct StageConfig {
+  std::string name;
+  std::int64_t max_steps = -1;     // < 0: unlimited
+  double max_time = -1.0;          // simulated seconds in this stage; < 0: unlimited
+  double stop_ratio = -1.0;        // unbalanced-force ratio tolerance; < 0: not used
+  std::int64_t min_steps = 0;
+  std::int64_t check_interval = 10;  // steps between ratio checks
+  std::optional<double> local_damping;
+  std::optional<core::Vec3> gravity;
+  std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
+  std::map<std::string, core::Vec3> wall_velocities;
+  bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
+};
+
+struct OutputConfig {
+  std::int64_t series_interval = 100;
+  std::int64_t snapshot_interval = 0;  // 0: only the final snapshot
+  double progress_seconds = 5.0;
+  bool snapshots = true;
+};
+
+struct CaseConfig {
+  std::string file;  // the config path as given
+  std::string name;
+  std::uint64_t seed = 1;
+  bool dt_auto = true;
+  double dt = 0.0;
+  double dt_safety = 0.5;
+  bool allow_dt_above_critical = false;
+  double skin = 0.0;
+  core::Vec3 gravity = core::Vec3(0, 0, -9.81);
+  std::vector<core::Material> materials;
+  std::vector<core::PairOverride> pairs;
+  std::vector<WallConfig> walls;
+  std::vector<BodyGroupConfig> bodies;
+  std::vector<StageConfig> stages;
+  OutputConfig output;
+};
+
+// Reads and validates a case file; overrides are "dotted.key=toml_value" from --set.
+// Throws core::InputError naming file:line, the key, the value and what is allowed.
+CaseConfig read_case_config(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace dem::io

@@ -1,0 +1,361 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/body_store.hpp"
+#include "io/case_config.hpp"
+#include "io/toml_reader.hpp"
+
+namespace dem::io {
+
+using core::InputError;
+using core::str;
+
+namespace {
+
+// --set a.b.c=value: "stages.settle.max_steps=10" selects the [[stages]] entry named settle;
+// "stages.0.max_steps=10" the first one.
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(str("--set ", assignment, ": expected key=value"));
+  const std::string path = assignment.substr(0, eq);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + assignment.substr(eq + 1), std::string_view("--set"));
+  } catch (const toml::parse_error& e) {
+    throw InputError(str("--set ", assignment, ": the value is not valid TOML (",
+                         e.description(), "); strings need quotes, e.g. key='\"text\"'"));
+  }
+  std::vector<std::string> parts;
+  std::stringstream in(path);
+  for (std::string p; std::getline(in, p, '.');) parts.push_back(p);
+  toml::node* current = &root;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    toml::node* next = nullptr;
+    if (toml::table* t = current->as_table()) {
+      next = t->get(parts[k]);
+      if (!next) next = &t->insert_or_assign(parts[k], toml::table{}).first->second;
+    } else if (toml::array* a = current->as_array()) {
+      char* end = nullptr;
+      const long index = std::strtol(parts[k].c_str(), &end, 10);
+      if (*end == '\0' && index >= 0 && static_cast<std::size_t>(index) < a->size()) {
+        next = a->get(index);
+      } else {
+        for (toml::node& e : *a)
+          if (toml::table* et = e.as_table(); et && et->get("name") &&
+                                               et->get("name")->value_or(std::string()) == parts[k])
+            next = &e;
+      }
+    }
+    if (!next) throw InputError(str("--set ", assignment, ": no entry '", parts[k], "' in '", path, "'"));
+    current = next;
+  }
+  toml::table* target = current->as_table();
+  if (!target) throw InputError(str("--set ", assignment, ": '", path, "' does not name a table key"));
+  target->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+core::Material read_material(const TomlTable& t, bool is_pair) {
+  core::Material m;
+  if (!is_pair) {
+    m.name = t.string("name");
+    m.is_wall = t.boolean("wall", false);
+    if (!m.is_wall) {
+      m.density = t.number("density");
+      t.require(m.density > 0.0 && std::isfinite(m.density), "density", "must be > 0 (kg/m^3)");
+    }
+    m.local_damping = t.number("local_damping", 0.0);
+    t.require(m.local_damping >= 0.0 && m.local_damping < 1.0, "local_damping", "must be in [0, 1)");
+  }
+  m.emod = t.number("emod");
+  t.require(m.emod > 0.0 && std::isfinite(m.emod), "emod", "must be > 0 (Pa)");
+  m.kratio = t.number("kratio", 1.0);
+  t.require(m.kratio > 0.0 && std::isfinite(m.kratio), "kratio", "must be > 0");
+  m.friction = t.number("friction", 0.0);
+  t.require(m.friction >= 0.0 && std::isfinite(m.friction), "friction", "must be >= 0");
+  m.damp_normal = t.number("damp_normal", 0.0);
+  t.require(m.damp_normal >= 0.0 && m.damp_normal <= 1.0, "damp_normal", "must be in [0, 1]");
+  m.damp_shear = t.number("damp_shear", 0.0);
+  t.require(m.damp_shear >= 0.0 && m.damp_shear <= 1.0, "damp_shear", "must be in [0, 1]");
+  m.dashpot_mode = static_cast<int>(t.integer("dashpot_mode", 0));
+  t.require(m.dashpot_mode >= 0 && m.dashpot_mode <= 3, "dashpot_mode", "must be 0, 1, 2 or 3");
+  const std::string mode = t.string("normal_force", "absolute");
+  t.require(mode == "absolute" || mode == "incremental", "normal_force",
+            "must be \"absolute\" or \"incremental\"");
+  m.normal_mode = mode == "absolute" ? core::NormalForceMode::kAbsolute
+                                     : core::NormalForceMode::kIncremental;
+  return m;
+}
+
+core::BoxRegion read_box(const TomlTable& parent, const std::string& key) {
+  const auto t = parent.table(key);
+  if (!t) parent.fail(key, "missing region table { lo = [x, y, z], hi = [x, y, z] }");
+  core::BoxRegion box{t->vec3("lo"), t->vec3("hi")};
+  t->finish();
+  for (int d = 0; d < 3; ++d)
+    if (!(box.hi[d] > box.lo[d]))
+      parent.fail(key, str("empty region: hi[", d, "] = ", box.hi[d], " must exceed lo[", d,
+                           "] = ", box.lo[d]));
+  return box;
+}
+
+std::uint8_t read_fixed(const TomlTable& t) {
+  if (!t.has("fix")) return 0;
+  std::uint8_t bits = 0;
+  for (const std::string& s : t.strings("fix")) {
+    static const char* names[] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+    bool known = false;
+    for (int k = 0; k < 6; ++k)
+      if (s == names[k]) bits |= static_cast<std::uint8_t>(1u << k), known = true;
+    if (s == "all") bits = core::kFixAll, known = true;
+    if (!known) t.fail("fix", str("unknown degree of freedom '", s, "'; allowed: vx vy vz wx wy wz all"));
+  }
+  return bits;
+}
+
+std::string resolve_relative(const std::string& config_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(config_file).parent_path() / p).lexically_normal().string();
+}
+
+void read_walls(const TomlTable& root, CaseConfig& c);
+void read_bodies(const TomlTable& root, CaseConfig& c);
+void read_stages(const TomlTable& root, CaseConfig& c);
+
+}  // namespace
+
+CaseConfig read_case_config(const std::string& path, const std::vector<std::string>& overrides) {
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(str(path, ": cannot open the case file (no such file)"));
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(str(path, ":", e.source().begin.line, ":", e.source().begin.column,
+                         ": not valid TOML: ", e.description()));
+  }
+  for (const std::string& o : overrides) apply_override(root, o);
+  CaseConfig c;
+  c.file = path;
+  const TomlTable top(root, path, "");
+  if (auto t = top.table("case")) {
+    c.name = t->string("name", std::filesystem::path(path).stem().string());
+    const std::int64_t seed = t->integer("seed", 1);
+    t->require(seed >= 0, "seed", "must be >= 0");
+    c.seed = static_cast<std::uint64_t>(seed);
+    t->finish();
+  } else {
+    c.name = std::filesystem::path(path).stem().string();
+  }
+  const auto num = top.table("numerics");
+  if (!num) throw InputError(str(path, ": missing table [numerics] (skin, dt, gravity)"));
+  std::string dt_text;
+  if (!num->has("dt")) {
+    c.dt_auto = true;
+  } else if (auto dt = num->number_or_string("dt", &dt_text)) {
+    c.dt_auto = false;
+    c.dt = *dt;
+    num->require(c.dt > 0.0 && std::isfinite(c.dt), "dt", "must be > 0 (s) or \"auto\"");
+  } else {
+    num->require(dt_text == "auto", "dt", "must be a number of seconds or \"auto\"");
+  }
+  c.dt_safety = num->number("dt_safety", 0.5);
+  num->require(c.dt_safety > 0.0 && c.dt_safety <= 1.0, "dt_safety", "must be in (0, 1]");
+  c.allow_dt_above_critical = num->boolean("allow_dt_above_critical", false);
+  c.skin = num->number("skin");
+  num->require(c.skin > 0.0 && std::isfinite(c.skin), "skin", "must be > 0 (m)");
+  c.gravity = num->vec3("gravity", c.gravity);
+  num->finish();
+
+  for (const TomlTable& t : top.array_of_tables("materials")) {
+    core::Material m = read_material(t, false);
+    if (core::find_material(c.materials, m.name) >= 0)
+      t.fail("name", "a material of this name is already defined");
+    t.finish();
+    c.materials.push_back(m);
+  }
+  if (c.materials.empty()) throw InputError(str(path, ": no [[materials]] defined"));
+  for (const TomlTable& t : top.array_of_tables("contact_pairs")) {
+    const auto names = t.strings("materials");
+    if (names.size() != 2) t.fail("materials", "expected two material names");
+    for (const auto& n : names)
+      if (core::find_material(c.materials, n) < 0) t.fail("materials", str("unknown material '", n, "'"));
+    c.pairs.push_back({names[0], names[1], read_material(t, true)});
+    t.finish();
+  }
+  read_walls(top, c);
+  read_bodies(top, c);
+  read_stages(top, c);
+  if (auto t = top.table("output")) {
+    c.output.series_interval = t->integer("series_interval", 100);
+    t->require(c.output.series_interval >= 1, "series_interval", "must be >= 1 (steps)");
+    c.output.snapshot_interval = t->integer("snapshot_interval", 0);
+    t->require(c.output.snapshot_interval >= 0, "snapshot_interval", "must be >= 0 (0: final only)");
+    c.output.progress_seconds = t->number("progress_seconds", 5.0);
+    t->require(c.output.progress_seconds > 0.0, "progress_seconds", "must be > 0");
+    c.output.snapshots = t->boolean("snapshots", true);
+    t->finish();
+  }
+  top.finish();
+  return c;
+}
+
+namespace {
+
+void read_walls(const TomlTable& top, CaseConfig& c) {
+  for (const TomlTable& t : top.array_of_tables("walls")) {
+    WallConfig w;
+    w.where = t.location() + ": " + t.path();
+    w.name = t.string("name");
+    for (const WallConfig& o : c.walls)
+      if (o.name == w.name) t.fail("name", "a wall of this name is already defined");
+    w.type = t.string("type");
+    w.material = t.string("material");
+    const int mat = core::find_material(c.materials, w.material);
+    t.require(mat >= 0, "material", "names no [[materials]] entry");
+    t.require(c.materials[mat].is_wall, "material", "must be a wall material (wall = true)");
+    w.velocity = t.vec3("velocity", core::Vec3::Zero());
+    if (w.type == "plane") {
+      w.point = t.vec3("point");
+      w.normal = t.vec3("normal");
+      t.require(w.normal.norm() > 0.0, "normal", "must be a non-zero vector");
+      w.normal.normalize();
+    } else if (w.type == "cylinder") {
+      w.point = t.vec3("axis_point");
+      w.normal = t.vec3("axis");
+      t.require(w.normal.norm() > 0.0, "axis", "must be a non-zero vector");
+      w.normal.normalize();
+      w.radius = t.number("radius");
+      t.require(w.radius > 0.0, "radius", "must be > 0 (m)");
+      w.inside = t.string("side", "inside") == "inside";
+      t.require(t.string("side", "inside") == "inside" || t.string("side", "inside") == "outside",
+                "side", "must be \"inside\" or \"outside\"");
+      if (t.has("axial_range")) {
+        const auto r = t.numbers("axial_range", 2);
+        t.require(r[1] > r[0], "axial_range", "must be [lo, hi] with hi > lo (m along the axis)");
+        w.axial_lo = r[0], w.axial_hi = r[1];
+      }
+      w.radial_velocity = t.number("radial_velocity", 0.0);
+    } else if (w.type == "mesh") {
+      w.mesh_file = resolve_relative(c.file, t.string("file"));
+      w.mesh_scale = t.number("scale", 1.0);
+      t.require(w.mesh_scale > 0.0, "scale", "must be > 0 (mesh units to metres)");
+      w.point = t.vec3("translate", core::Vec3::Zero());
+      w.require_closed = t.boolean("require_closed", false);
+    } else {
+      t.fail("type", "must be \"plane\", \"cylinder\" or \"mesh\"");
+    }
+    t.finish();
+    c.walls.push_back(w);
+  }
+}
+
+void read_bodies(const TomlTable& top, CaseConfig& c) {
+  for (const TomlTable& t : top.array_of_tables("bodies")) {
+    BodyGroupConfig g;
+    g.where = t.location() + ": " + t.path();
+    g.type = t.string("type");
+    g.material = t.string("material");
+    const int mat = core::find_material(c.materials, g.material);
+    t.require(mat >= 0, "material", "names no [[materials]] entry");
+    t.require(!c.materials[mat].is_wall, "material", "is a wall material; bodies need a solid one");
+    g.seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<std::int64_t>(c.seed)));
+    g.velocity = t.vec3("velocity", core::Vec3::Zero());
+    g.velocity_spread = t.number("velocity_spread", 0.0);
+    t.require(g.velocity_spread >= 0.0 && std::isfinite(g.velocity_spread), "velocity_spread",
+              "must be >= 0 (m/s)");
+    g.fixed_dofs = read_fixed(t);
+    if (g.type == "lattice" || g.type == "random") {
+      g.region = read_box(t, "region");
+      if (g.type == "lattice") {
+        g.radius = t.number("radius");
+        t.require(g.radius > 0.0 && std::isfinite(g.radius), "radius", "must be > 0 (m)");
+        g.spacing = t.number("spacing", 2.0 * g.radius);
+        t.require(g.spacing >= 2.0 * g.radius, "spacing", "must be >= 2 * radius (no overlap)");
+        g.jitter = t.number("jitter", 0.0);
+        t.require(g.jitter >= 0.0 && 2.0 * g.jitter < g.spacing - 2.0 * g.radius + 1e-300,
+                  "jitter", "must be >= 0 and < (spacing - 2 radius) / 2 (no overlap)");
+        g.count = t.integer("count", -1);
+      } else {
+        if (t.has("radius_range")) {
+          const auto r = t.numbers("radius_range", 2);
+          g.radius_min = r[0], g.radius_max = r[1];
+          t.require(r[0] > 0.0 && r[1] >= r[0], "radius_range", "must be [min, max] with 0 < min <= max (m)");
+        } else {
+          g.radius_min = g.radius_max = t.number("radius");
+          t.require(g.radius_min > 0.0 && std::isfinite(g.radius_min), "radius", "must be > 0 (m)");
+        }
+        g.count = t.integer("count");
+        t.require(g.count >= 1, "count", "must be >= 1");
+      }
+    } else if (g.type == "file") {
+      g.file = resolve_relative(c.file, t.string("file"));
+    } else {
+      t.fail("type", "must be \"lattice\", \"random\" or \"file\"");
+    }
+    t.finish();
+    c.bodies.push_back(g);
+  }
+  if (c.bodies.empty()) throw InputError(str(c.file, ": no [[bodies]] defined"));
+}
+
+void read_stages(const TomlTable& top, CaseConfig& c) {
+  for (const TomlTable& t : top.array_of_tables("stages")) {
+    StageConfig s;
+    s.name = t.string("name");
+    s.max_steps = t.integer("max_steps", -1);
+    t.require(s.max_steps == -1 || s.max_steps >= 1, "max_steps", "must be >= 1");
+    s.max_time = t.number("max_time", -1.0);
+    t.require(s.max_time == -1.0 || s.max_time > 0.0, "max_time", "must be > 0 (s)");
+    s.stop_ratio = t.number("stop_ratio", -1.0);
+    t.require(s.stop_ratio == -1.0 || (s.stop_ratio > 0.0 && s.stop_ratio < 1.0), "stop_ratio",
+              "must be in (0, 1) (unbalanced-force ratio, e.g. 1e-5)");
+    if (s.max_steps < 0 && s.max_time < 0.0)
+      t.fail("name", "a stage needs max_steps or max_time (a bound, also with stop_ratio)");
+    s.min_steps = t.integer("min_steps", 0);
+    t.require(s.min_steps >= 0, "min_steps", "must be >= 0");
+    s.check_interval = t.integer("check_interval", 10);
+    t.require(s.check_interval >= 1, "check_interval", "must be >= 1 (steps)");
+    if (t.has("local_damping")) {
+      s.local_damping = t.number("local_damping");
+      t.require(*s.local_damping >= 0.0 && *s.local_damping < 1.0, "local_damping", "must be in [0, 1)");
+    }
+    if (t.has("gravity")) s.gravity = t.vec3("gravity");
+    s.timed = t.boolean("timed", false);
+    if (auto mats = t.table("materials")) {
+      for (const std::string& name : mats->keys()) {
+        if (core::find_material(c.materials, name) < 0) mats->fail(name, "names no [[materials]] entry");
+        const auto props = mats->table(name);
+        if (!props) mats->fail(name, "expected a table of material properties");
+        for (const std::string& key : props->keys()) {
+          static const char* allowed[] = {"friction", "emod", "kratio", "damp_normal", "damp_shear", "local_damping"};
+          bool ok = false;
+          for (const char* a : allowed) ok |= key == a;
+          if (!ok) props->fail(key, "can not be changed by a stage; allowed: friction emod kratio damp_normal damp_shear local_damping");
+          s.material_overrides[name][key] = props->number(key);
+          props->require(s.material_overrides[name][key] >= 0.0, key, "must be >= 0");
+        }
+      }
+    }
+    if (auto walls = t.table("walls")) {
+      for (const std::string& name : walls->keys()) {
+        bool known = false;
+        for (const WallConfig& w : c.walls) known |= w.name == name;
+        if (!known) walls->fail(name, "names no [[walls]] entry");
+        const auto props = walls->table(name);
+        if (!props) walls->fail(name, "expected a table { velocity = [vx, vy, vz] }");
+        s.wall_velocities[name] = props->vec3("velocity");
+        props->finish();
+      }
+    }
+    t.finish();
+    c.stages.push_back(s);
+  }
+  if (c.stages.empty()) throw InputError(str(c.file, ": no [[stages]] defined"));
+}
+
+}  // namespace
+}  // namespace dem::io

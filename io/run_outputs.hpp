@@ -1,0 +1,30 @@
+// Plain-text outputs of a run, written by rank 0: series.csv (one row per output interval) and
+// JSON documents written atomically (to a temporary name, then renamed), so a crash never leaves
+// a half-written summary.json.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace dem::io {
+
+class SeriesWriter {
+ public:
+  SeriesWriter() = default;
+  // Opens (truncates) the file and writes the header; enabled only where `active` (rank 0).
+  void open(const std::filesystem::path& path, const std::vector<std::string>& columns, bool active);
+  void row(const std::vector<double>& values);
+  void flush();
+
+ private:
+  std::ofstream out_;
+  std::size_t columns_ = 0;
+  bool active_ = false;
+};
+
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& doc);
+
+}  // namespace dem::io

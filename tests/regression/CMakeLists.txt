@@ -1,0 +1,1 @@
+# Regression tests that run the dem executable on shipped configs.

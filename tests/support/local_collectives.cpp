@@ -1,0 +1,9 @@
+#include "support/local_collectives.hpp"
+
+#include "core/state.hpp"
+
+namespace dem::testing {
+
+void LocalHalo::migrate(core::State& state) { state.bodies.n_owned = state.bodies.size(); }
+
+}  // namespace dem::testing

@@ -1,0 +1,69 @@
+#include "support/scenario.hpp"
+
+#include <numbers>
+
+namespace dem::testing {
+
+using core::Vec3;
+
+core::Material test_material(double emod, double kratio, double friction, double density) {
+  core::Material m;
+  m.name = "solid";
+  m.density = density;
+  m.emod = emod;
+  m.kratio = kratio;
+  m.friction = friction;
+  return m;
+}
+
+Scenario::Scenario(const core::Material& solid, const core::Material& wall) {
+  core::Material w = wall.emod > 0.0 ? wall : solid;
+  w.name = "wall";
+  w.is_wall = true;
+  state.materials = {solid, w};
+  state.laws.build(state.materials, {});
+  state.skin = 1e-3;
+  state.gravity = Vec3::Zero();
+}
+
+std::size_t Scenario::add_sphere(const Vec3& x, double radius, const Vec3& v) {
+  const double mass = state.materials[0].density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  const std::size_t b = state.bodies.append(static_cast<core::Gid>(state.bodies.size() + 1), x, mass,
+                                            Vec3::Constant(0.4 * mass * radius * radius), radius,
+                                            core::kSphereTemplate, 0);
+  state.bodies.v[b] = v;
+  state.bodies.n_owned = state.bodies.size();
+  return b;
+}
+
+core::Wall& Scenario::add_plane(const Vec3& point, const Vec3& normal) {
+  core::Wall w;
+  w.name = "plane" + std::to_string(state.walls.size());
+  w.kind = core::WallKind::kPlane;
+  w.material = 1;
+  w.origin = point;
+  w.normal = normal.normalized();
+  w.mark_rebuild();
+  state.walls.push_back(w);
+  return state.walls.back();
+}
+
+void Scenario::set_dt(double dt) {
+  state.dt_control.automatic = false;
+  state.dt_control.fixed_dt = dt;
+  state.dt = dt;
+}
+
+void Scenario::start() { core::rebuild(state, halo, collectives); }
+
+void Scenario::step(int n) {
+  for (int k = 0; k < n; ++k) core::advance(state, halo, collectives, timers);
+}
+
+std::size_t Scenario::index_of(core::Gid gid) const {
+  for (std::size_t b = 0; b < state.bodies.size(); ++b)
+    if (state.bodies.gid[b] == gid) return b;
+  return state.bodies.size();
+}
+
+}  // namespace dem::testing

@@ -1,0 +1,28 @@
+// Small hand-made states for the unit tests: spheres and walls of one material, advanced with the
+// production time step (core::advance) through single-process collectives.
+#pragma once
+#include "core/advance.hpp"
+#include "core/state.hpp"
+#include "support/local_collectives.hpp"
+
+namespace dem::testing {
+
+struct Scenario {
+  core::State state;
+  LocalCollectives collectives;
+  LocalHalo halo;
+  core::StageTimers timers;
+
+  // One solid material (index 0) and one wall material (index 1) with the same contact law.
+  explicit Scenario(const core::Material& solid, const core::Material& wall = {});
+  std::size_t add_sphere(const core::Vec3& x, double radius, const core::Vec3& v = core::Vec3::Zero());
+  core::Wall& add_plane(const core::Vec3& point, const core::Vec3& normal);
+  void set_dt(double dt);
+  void start();  // first neighbour build; call after adding bodies and walls
+  void step(int n = 1);
+  std::size_t index_of(core::Gid gid) const;  // bodies are reordered at rebuilds
+};
+
+core::Material test_material(double emod, double kratio, double friction, double density = 2650.0);
+
+}  // namespace dem::testing
