@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "core/linear_contact.hpp"
 
@@ -20,19 +21,29 @@ void compute_pair_forces(State& s) {
   PairList& pl = s.pairs;
   const std::size_t n = pb.size();
   const double dt = s.dt;
+  pl.side1_force.resize(n);
+  pl.side1_torque.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = pb.x[i];
     const double ri = pb.r[i];
     const int bi = pb.body[i];
     const int mi = pb.material[i];
+    const double m1 = bd.mass[bi];
+    const Vec3 x1 = bd.x[bi];
+    const Vec3 v1 = bd.v[bi], w1 = bd.w[bi];
+    Vec3 f_side1 = Vec3::Zero(), t_side1 = Vec3::Zero();
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
       const int j = pl.partner[p];
       const Vec3 d = pb.x[j] - xi;
-      const double rsum = ri + pb.r[j];
+      const double rj = pb.r[j];
+      const double rsum = ri + rj;
       const double dist2 = d.squaredNorm();
-      ContactHistory& h = pl.history[p];
       if (dist2 >= rsum * rsum) {
-        if (h.flags) h = ContactHistory{};
+        if (pl.touching[p]) {  // separation: history ends, the slot adds nothing from now on
+          pl.touching[p] = 0;
+          pl.history[p] = ContactHistory{};
+          pl.slot[p].force = Vec3::Zero();
+        }
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -43,19 +54,29 @@ void compute_pair_forces(State& s) {
         continue;
       }
       const int bj = pb.body[j];
-      const Vec3 nrm = d / dist;
+      const Vec3 nrm = d * (1.0 / dist);
       const double overlap = rsum - dist;
       const Vec3 xc = xi + (ri - 0.5 * overlap) * nrm;  // middle of the overlap
       const ContactLaw& law = s.laws.get(mi, pb.material[j]);
+      // kn = pi E* r_min^2 / (R1 + R2) (eqs 1-4) and m_c kn with m_c = m1 m2 / (m1 + m2), from
+      // one division.
+      const double m2 = bd.mass[bj];
+      const double r_min = std::fmin(ri, rj);
+      const double k0 = std::numbers::pi * law.emod * r_min * r_min / (rsum * (m1 + m2));
       ContactGeometry g;
       g.normal = nrm;
       g.overlap = overlap;
-      g.rel_vel = point_velocity(bd, bj, xc) - point_velocity(bd, bi, xc);
-      g.kn = linear_kn_pair(law.emod, ri, pb.r[j]);
-      g.mass_eff = bd.mass[bi] * bd.mass[bj] / (bd.mass[bi] + bd.mass[bj]);
-      pl.slot_force[p] = linear_contact_force(law, g, dt, h);
-      pl.slot_point[p] = xc;
+      g.rel_vel = (bd.v[bj] + bd.w[bj].cross(xc - bd.x[bj])) - (v1 + w1.cross(xc - x1));
+      g.kn = k0 * (m1 + m2);
+      g.mass_kn = k0 * m1 * m2;
+      const Vec3 force = linear_contact_force(law, g, dt, pl.history[p]);
+      pl.slot[p] = {force, xc};
+      pl.touching[p] = 1;
+      f_side1 -= force;
+      t_side1 -= (xc - x1).cross(force);
     }
+    pl.side1_force[i] = f_side1;
+    pl.side1_torque[i] = t_side1;
   }
 }
 
@@ -97,7 +118,7 @@ void compute_wall_forces(State& s) {
       g.overlap = -t.gap;
       g.rel_vel = point_velocity(bd, b, xc) - wall.surface_velocity(t.point);
       g.kn = linear_kn_wall(law.emod, pb.r[i]);
-      g.mass_eff = bd.mass[b];
+      g.mass_kn = bd.mass[b] * g.kn;
       wl.slot_force[e * kMaxWallTouches + k] = linear_contact_force(law, g, s.dt, next[k].h);
       wl.slot_point[e * kMaxWallTouches + k] = xc;
     }
@@ -113,13 +134,17 @@ void gather_forces(State& s) {
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     const Vec3 xb = bd.x[b];
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    // Side 1, summed by pass 1 pebble by pebble.
+    for (int i = s.pebbles.body_first[b]; i < s.pebbles.body_first[b + 1]; ++i) {
+      f += pl.side1_force[i];
+      t += pl.side1_torque[i];
+    }
+    // Side 2: the body gets +F. Slots of pairs not touching hold a zero force (and a finite
+    // point), so they add exact zeros: no branch.
     for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
-      const int e = pl.gather_pair[k];
-      const int p = e < 0 ? ~e : e;
-      if (!(pl.history[p].flags & ContactHistory::kTouching)) continue;
-      const Vec3 force = e < 0 ? Vec3(-pl.slot_force[p]) : pl.slot_force[p];
-      f += force;
-      t += (pl.slot_point[p] - xb).cross(force);
+      const PairSlot& slot = pl.slot[pl.gather_pair[k]];
+      f += slot.force;
+      t += (slot.point - xb).cross(slot.force);
     }
     for (int e = wl.body_first[b]; e < wl.body_first[b + 1]; ++e) {
       for (int k = 0; k < wl.n_touch[e]; ++k) {

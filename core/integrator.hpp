@@ -7,12 +7,30 @@
 // Rotation of spheres (isotropic inertia): omega += dt_v M / I, q^{n+1} = exp(dt omega / 2) q^n.
 // Clumps with a full inertia tensor are integrated by the clump issue's scheme (DESIGN.md).
 #pragma once
+#include <cmath>
+
 #include "core/state.hpp"
 
 namespace dem::core {
 
 void integrate(State& state);
 // Rotation quaternion of the rotation vector theta (|theta| = angle): [cos(a/2), sin(a/2) e].
-Quat rotation_quaternion(const Vec3& theta);
+inline Quat rotation_quaternion(const Vec3& theta) {
+  const double a2 = theta.squaredNorm();  // angle^2
+  double c, s_over_a;                     // cos(a/2), sin(a/2)/a
+  if (a2 < 1e-4) {
+    // Taylor series to the a^6 term: below a = 1e-2 the truncation error is < 1e-20, far under
+    // round-off, and it avoids sin/cos/sqrt in the common case of small rotations per step.
+    const double h2 = 0.25 * a2;
+    c = 1.0 - h2 * (0.5 - h2 * (1.0 / 24.0 - h2 / 720.0));
+    s_over_a = 0.5 * (1.0 - h2 * (1.0 / 6.0 - h2 * (1.0 / 120.0 - h2 / 5040.0)));
+  } else {
+    const double a = std::sqrt(a2);
+    c = std::cos(0.5 * a);
+    s_over_a = std::sin(0.5 * a) / a;
+  }
+  return Quat(c, s_over_a * theta.x(), s_over_a * theta.y(), s_over_a * theta.z());
+}
+
 
 }  // namespace dem::core

@@ -30,7 +30,7 @@ struct ContactGeometry {
   double overlap;    // R1 + R2 - d (> 0 when touching)
   Vec3 rel_vel;      // velocity of piece 2 minus piece 1 at the contact point
   double kn;         // normal stiffness (eq 1)
-  double mass_eff;   // m1 m2 / (m1 + m2), or m for a wall contact (dashpots)
+  double mass_kn;    // m_c kn with m_c = m1 m2 / (m1 + m2), or m for a wall contact (dashpots)
 };
 
 // kn from eqs 1-4 for two pebbles (r_wall <= 0 for a pebble pair).
@@ -41,7 +41,7 @@ inline double linear_kn_pair(double emod, double r1, double r2) {
 inline double linear_kn_wall(double emod, double r) { return std::numbers::pi * emod * r; }
 
 // Returns the total force on piece 2 and updates h. dt is the current time step.
-inline Vec3 linear_contact_force(const ContactLaw& law, const ContactGeometry& g, double dt,
+[[gnu::always_inline]] inline Vec3 linear_contact_force(const ContactLaw& law, const ContactGeometry& g, double dt,
                                  ContactHistory& h) {
   const Vec3& n = g.normal;
   const double un = g.rel_vel.dot(n);
@@ -77,13 +77,17 @@ inline Vec3 linear_contact_force(const ContactLaw& law, const ContactGeometry& g
   h.flags = ContactHistory::kTouching | (slipping ? ContactHistory::kSlipping : 0);
 
   Vec3 force = fn * n + fs;
-  if (law.damp_normal > 0.0) {
-    double fnd = -law.damp_normal * 2.0 * std::sqrt(g.mass_eff * kn) * un;
-    if ((law.dashpot_mode & 1) && fn + fnd < 0.0) fnd = -fn;  // "no tension" modes 1 and 3
-    force += fnd * n;
+  if (law.damp_normal > 0.0 || law.damp_shear > 0.0) {
+    const double c_crit = 2.0 * std::sqrt(g.mass_kn);  // 2 sqrt(m_c kn)
+    if (law.damp_normal > 0.0) {
+      double fnd = -law.damp_normal * c_crit * un;
+      if ((law.dashpot_mode & 1) && fn + fnd < 0.0) fnd = -fn;  // "no tension" modes 1 and 3
+      force += fnd * n;
+    }
+    // 2 sqrt(m_c ks) = c_crit sqrt(1/kappa); off while sliding in dp_mode 2 and 3
+    if (law.damp_shear > 0.0 && !((law.dashpot_mode & 2) && slipping))
+      force -= (law.damp_shear * c_crit * law.sqrt_inv_kratio) * us;
   }
-  if (law.damp_shear > 0.0 && !((law.dashpot_mode & 2) && slipping))  // off while sliding: 2, 3
-    force -= law.damp_shear * 2.0 * std::sqrt(g.mass_eff * ks) * us;
   return force;
 }
 

@@ -1,5 +1,7 @@
 #include "core/material.hpp"
 
+#include <cmath>
+
 #include "core/errors.hpp"
 
 namespace dem::core {
@@ -9,6 +11,7 @@ ContactLaw law_of(const Material& m) {
   ContactLaw law;
   law.emod = m.emod;
   law.inv_kratio = 1.0 / m.kratio;
+  law.sqrt_inv_kratio = std::sqrt(law.inv_kratio);
   law.friction = m.friction;
   law.damp_normal = m.damp_normal;
   law.damp_shear = m.damp_shear;

@@ -33,6 +33,7 @@ struct Material {
 struct ContactLaw {
   double emod = 0.0;
   double inv_kratio = 1.0;
+  double sqrt_inv_kratio = 1.0;
   double friction = 0.0;
   double damp_normal = 0.0;
   double damp_shear = 0.0;

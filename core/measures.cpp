@@ -30,8 +30,8 @@ Measures measure(const State& s, Collectives& col) {
   const PairList& pl = s.pairs;
   for (std::size_t i = 0; i < pb.n_owned; ++i) {
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
-      if (!(pl.history[p].flags & ContactHistory::kTouching)) continue;
-      const double f = pl.slot_force[p].norm();
+      if (!pl.touching[p]) continue;
+      const double f = pl.slot[p].force.norm();
       ++n_contacts;
       sums[kContactForce].add(f);
       max_force = std::max(max_force, f);

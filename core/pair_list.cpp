@@ -47,8 +47,8 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
   }
   pairs.first[n] = static_cast<int>(pairs.partner.size());
   pairs.history.assign(pairs.partner.size(), ContactHistory{});
-  pairs.slot_force.assign(pairs.partner.size(), Vec3::Zero());
-  pairs.slot_point.assign(pairs.partner.size(), Vec3::Zero());
+  pairs.touching.assign(pairs.partner.size(), 0);
+  pairs.slot.assign(pairs.partner.size(), PairSlot{Vec3::Zero(), Vec3::Zero()});
   pairs.key_order.resize(n);
   std::iota(pairs.key_order.begin(), pairs.key_order.end(), 0);
   std::sort(pairs.key_order.begin(), pairs.key_order.end(),
@@ -59,7 +59,7 @@ std::vector<KeyedHistory> save_histories(const PairList& pairs, const PebbleStor
   std::vector<KeyedHistory> saved;
   for (const int i : pairs.key_order)  // key order of i, partners sorted: output is sorted
     for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p)
-      if (pairs.history[p].flags & ContactHistory::kTouching)
+      if (pairs.touching[p])
         saved.push_back({pb.key[i], pb.key[pairs.partner[p]], pairs.history[p]});
   return saved;
 }
@@ -74,7 +74,10 @@ void restore_histories(PairList& pairs, const PebbleStore& pb,
       if (saved[s].key1 != ki) break;
       const std::int64_t kj = pb.key[pairs.partner[p]];
       while (s < saved.size() && saved[s].key1 == ki && saved[s].key2 < kj) ++s;
-      if (s < saved.size() && saved[s].key1 == ki && saved[s].key2 == kj) pairs.history[p] = saved[s++].h;
+      if (s < saved.size() && saved[s].key1 == ki && saved[s].key2 == kj) {
+        pairs.history[p] = saved[s++].h;
+        pairs.touching[p] = 1;
+      }
     }
   }
 }
@@ -83,40 +86,25 @@ void build_gather_lists(PairList& pairs, const PebbleStore& pb, std::size_t n_ow
   std::vector<int>& first = pairs.gather_first;
   first.assign(n_owned_bodies + 1, 0);
   const std::size_t n = pb.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
     for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p) {
-      const std::size_t bi = pb.body[i], bj = pb.body[pairs.partner[p]];
-      if (bi < n_owned_bodies) ++first[bi + 1];
+      const std::size_t bj = pb.body[pairs.partner[p]];
       if (bj < n_owned_bodies) ++first[bj + 1];
     }
-  }
   for (std::size_t b = 0; b < n_owned_bodies; ++b) first[b + 1] += first[b];
-  pairs.gather_pair.resize(first[n_owned_bodies]);
+  // Side-2 entries of body b, keyed by (partner key, own key).
+  std::vector<std::pair<std::pair<std::int64_t, std::int64_t>, int>> keyed(first[n_owned_bodies]);
   std::vector<int> fill(first.begin(), first.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
     for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p) {
-      const std::size_t bi = pb.body[i], bj = pb.body[pairs.partner[p]];
-      if (bi < n_owned_bodies) pairs.gather_pair[fill[bi]++] = ~p;
-      if (bj < n_owned_bodies) pairs.gather_pair[fill[bj]++] = p;
+      const int j = pairs.partner[p];
+      const std::size_t bj = pb.body[j];
+      if (bj < n_owned_bodies) keyed[fill[bj]++] = {{pb.key[i], pb.key[j]}, p};
     }
-  }
-  // Canonical order within a body: (partner pebble key, own pebble key).
-  auto sort_key = [&](int e) {
-    const int p = e < 0 ? ~e : e;
-    int i = 0;  // pebble i of pair p: found by the CSR (upper_bound on first)
-    i = static_cast<int>(std::upper_bound(pairs.first.begin(), pairs.first.end(), p) -
-                         pairs.first.begin()) - 1;
-    const int j = pairs.partner[p];
-    return e < 0 ? std::pair{pb.key[j], pb.key[i]} : std::pair{pb.key[i], pb.key[j]};
-  };
+  pairs.gather_pair.resize(keyed.size());
   for (std::size_t b = 0; b < n_owned_bodies; ++b) {
-    auto begin = pairs.gather_pair.begin() + first[b];
-    auto end = pairs.gather_pair.begin() + first[b + 1];
-    if (end - begin < 2) continue;
-    std::vector<std::pair<std::pair<std::int64_t, std::int64_t>, int>> keyed;
-    for (auto it = begin; it != end; ++it) keyed.push_back({sort_key(*it), *it});
-    std::sort(keyed.begin(), keyed.end());
-    for (std::size_t k = 0; k < keyed.size(); ++k) begin[k] = keyed[k].second;
+    std::sort(keyed.begin() + first[b], keyed.begin() + first[b + 1]);
+    for (int k = first[b]; k < first[b + 1]; ++k) pairs.gather_pair[k] = keyed[k].second;
   }
 }
 

@@ -3,8 +3,10 @@
 // key(i) < key(j) (lower global id first), and only if at least one of the two bodies is owned:
 // a pair spanning two ranks is computed on both from identical inputs (DESIGN.md "Determinism").
 // Layout: CSR over pebbles i, partners sorted by key; history and slots aligned to the pairs.
-// Gather: each owned body has a list of its pair slots in canonical order (partner key, then own
-// pebble key), so its force sum does not depend on array order or rank count.
+// Gather: each owned body sums, in a canonical order that depends only on keys, first the pairs
+// in which one of its pebbles is side 1 (pebble by pebble, partners by key: the CSR order; summed
+// already in pass 1), then the pairs in which it is side 2 (its gather list, sorted by (partner
+// key, own key)). So its force sum does not depend on array order or rank count.
 // History lifetime: created on first touch, reset when the pebbles separate, carried across a
 // rebuild by a merge-join on the pebble keys.
 #pragma once
@@ -22,14 +24,23 @@ struct KeyedHistory {
   ContactHistory h;
 };
 
+// Result of pass 1 for one pair: the force on side 2 and the contact point.
+struct PairSlot {
+  Vec3 force;
+  Vec3 point;
+};
+
 struct PairList {
   std::vector<int> first;     // pairs of pebble i: [first[i], first[i+1])
   std::vector<int> partner;   // pebble j of each pair
   std::vector<ContactHistory> history;
-  std::vector<Vec3> slot_force;  // force on pebble j (side 2) of the current step
-  std::vector<Vec3> slot_point;  // contact point of the current step
+  std::vector<unsigned char> touching;  // 1 where the slot holds this step's force
+  std::vector<PairSlot> slot;
+  // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
+  // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
+  std::vector<Vec3> side1_force, side1_torque;
   std::vector<int> gather_first;  // per owned body: [gather_first[b], gather_first[b+1])
-  std::vector<int> gather_pair;   // pair index p (body is side 2, +F) or ~p (side 1, -F)
+  std::vector<int> gather_pair;   // pairs in which the body is side 2, canonical order
   std::vector<int> key_order;     // pebble indices sorted by key
 
   std::size_t size() const { return partner.size(); }

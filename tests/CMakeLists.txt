@@ -9,3 +9,4 @@ catch_discover_tests(unit_tests PROPERTIES TIMEOUT 300 LABELS unit)
 
 add_subdirectory(mpi)
 add_subdirectory(regression)
+add_subdirectory(verification)

@@ -124,9 +124,9 @@ run_peer() {
 # are the contract with the config bench/w1/w1_<SIZE>.toml; rename them here (or through the
 # DEM_KEY_* variables) if the config schema names them differently. The config itself must fix the
 # physics of bench/peers/README.md, section "W1 workload (what dem must match)".
-DEM_KEY_BED=${DEM_KEY_BED:-bed.file}                  # path of the LAMMPS data file (.gz is fine)
-DEM_KEY_SETTLE=${DEM_KEY_SETTLE:-run.settle_steps}    # untimed re-settle steps
-DEM_KEY_TIMED=${DEM_KEY_TIMED:-run.timed_steps}       # timed steps
+DEM_KEY_BED=${DEM_KEY_BED:-bodies.0.file}                  # path of the LAMMPS data file (.gz is fine)
+DEM_KEY_SETTLE=${DEM_KEY_SETTLE:-stages.resettle.max_steps}    # untimed re-settle steps
+DEM_KEY_TIMED=${DEM_KEY_TIMED:-stages.timed.max_steps}       # timed steps
 DEM_EXTRA_SET=${DEM_EXTRA_SET:-}                      # e.g. "--set output.snapshots=false"
 dem_available() { [ -n "$DEM_BIN" ] && [ -x "$DEM_BIN" ] && [ -f "$ROOT/bench/w1/w1_$1.toml" ]; }
 run_dem() {

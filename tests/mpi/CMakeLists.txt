@@ -1,1 +1,31 @@
-# MPI test programs (own main, failures reduced across ranks); added with the decomposition issue.
+# MPI test programs: own main (MPI_Init + Catch2 session), failures reduced across ranks so every
+# rank returns the same code, CHECK between collectives, rank count in the test name.
+set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+    OMPI_MCA_rmaps_base_oversubscribe=true)
+
+function(dem_mpi_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE dem_io dem_parallel dem_core Catch2::Catch2)
+  foreach(np 1 2 3)
+    add_test(NAME ${name}_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     $<TARGET_FILE:${name}>)
+    set_tests_properties(${name}_np${np} PROPERTIES TIMEOUT 120 LABELS mpi
+                         ENVIRONMENT "${DEM_MPI_ENV};DEM_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}_np${np}")
+  endforeach()
+endfunction()
+
+dem_mpi_test(test_snapshot_writer test_snapshot_writer.cpp)
+
+# ParaView's own XDMF reader opens the snapshots written by the 2-rank run (Debian paraview).
+find_program(PVPYTHON pvpython)
+if(PVPYTHON)
+  add_test(NAME snapshots_open_in_paraview_np2
+           COMMAND ${PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/read_snapshots_paraview.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/test_snapshot_writer_np2/series
+                   --points 10 --radius-min 0.002 --radius-max 0.004 --times 2)
+  set_tests_properties(snapshots_open_in_paraview_np2 PROPERTIES TIMEOUT 120 LABELS mpi
+                       DEPENDS test_snapshot_writer_np2)
+else()
+  message(STATUS "pvpython not found: the ParaView reader test is skipped (scripts/install_deps.sh --paraview)")
+endif()

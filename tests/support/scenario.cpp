@@ -1,6 +1,9 @@
 #include "support/scenario.hpp"
 
+#include <memory>
 #include <numbers>
+
+#include "core/tri_mesh.hpp"
 
 namespace dem::testing {
 
@@ -43,6 +46,33 @@ core::Wall& Scenario::add_plane(const Vec3& point, const Vec3& normal) {
   w.material = 1;
   w.origin = point;
   w.normal = normal.normalized();
+  w.mark_rebuild();
+  state.walls.push_back(w);
+  return state.walls.back();
+}
+
+core::Wall& Scenario::add_mesh_wall(const std::vector<std::array<Vec3, 3>>& triangles,
+                                    const std::string& name) {
+  core::Wall w;
+  w.name = name;
+  w.kind = core::WallKind::kMesh;
+  w.material = 1;
+  w.mesh = std::make_shared<const core::TriMesh>(core::build_tri_mesh(triangles, name));
+  w.mark_rebuild();
+  state.walls.push_back(w);
+  return state.walls.back();
+}
+
+core::Wall& Scenario::add_cylinder(const Vec3& point, const Vec3& axis, double radius,
+                                   bool inside) {
+  core::Wall w;
+  w.name = "cylinder" + std::to_string(state.walls.size());
+  w.kind = core::WallKind::kCylinder;
+  w.material = 1;
+  w.origin = point;
+  w.normal = axis.normalized();
+  w.radius = radius;
+  w.inside = inside;
   w.mark_rebuild();
   state.walls.push_back(w);
   return state.walls.back();

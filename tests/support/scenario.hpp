@@ -1,6 +1,10 @@
 // Small hand-made states for the unit tests: spheres and walls of one material, advanced with the
 // production time step (core::advance) through single-process collectives.
 #pragma once
+#include <array>
+#include <string>
+#include <vector>
+
 #include "core/advance.hpp"
 #include "core/state.hpp"
 #include "support/local_collectives.hpp"
@@ -17,6 +21,12 @@ struct Scenario {
   explicit Scenario(const core::Material& solid, const core::Material& wall = {});
   std::size_t add_sphere(const core::Vec3& x, double radius, const core::Vec3& v = core::Vec3::Zero());
   core::Wall& add_plane(const core::Vec3& point, const core::Vec3& normal);
+  // A triangle-mesh wall (core::build_tri_mesh of the soup), vertices in world coordinates.
+  core::Wall& add_mesh_wall(const std::vector<std::array<core::Vec3, 3>>& triangles,
+                            const std::string& name = "mesh");
+  // An unbounded cylinder wall around the axis through point; inside: spheres within it.
+  core::Wall& add_cylinder(const core::Vec3& point, const core::Vec3& axis, double radius,
+                           bool inside);
   void set_dt(double dt);
   void start();  // first neighbour build; call after adding bodies and walls
   void step(int n = 1);

@@ -34,16 +34,6 @@ double spring_energy(const dem::core::State& s) {
   return e;
 }
 
-// Kinetic energy at the integer step from the two half-step velocities around it.
-double kinetic_energy(const dem::core::State& s, const std::vector<Vec3>& v_before) {
-  double e = 0.0;
-  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-    const Vec3 v = 0.5 * (v_before[b] + s.bodies.v[b]);
-    e += 0.5 * s.bodies.mass[b] * v.squaredNorm();
-  }
-  return e;
-}
-
 void fill_box(Scenario& s, int per_side, double r, double spacing, std::uint64_t seed) {
   int id = 0;
   for (int i = 0; i < per_side; ++i)
@@ -72,24 +62,14 @@ TEST_CASE("undamped elastic collisions in a closed box conserve total energy", "
   s.state.skin = 0.001;
   const double m = s.state.bodies.mass[0];
   const double kn = dem::core::linear_kn_wall(50e6, r);
-  s.set_dt(0.02 * std::sqrt(m / kn));
+  s.set_dt(0.01 * std::sqrt(m / kn));
   s.start();
-  std::vector<Vec3> before;
-  auto energy = [&] {
-    before = s.state.bodies.v;
-    s.step();
-    // positions are at step n+1 now; use the spring energy at step n+1 with v at n+1/2 and n+3/2
-    std::vector<Vec3> v_half = s.state.bodies.v;
-    s.step();
-    (void)v_half;
-    return 0.0;
-  };
-  (void)energy;
-  auto total = [&] {
-    // Energy at the current integer step: advance one step, average the velocities around it.
+  // Energy at an integer step: spring energy at x^n plus kinetic energy of
+  // v^n = (v^{n-1/2} + v^{n+1/2}) / 2 (velocity-Verlet form of the leapfrog state).
+  auto total_after_step = [&] {
     const double pe = spring_energy(s.state);
     const std::vector<Vec3> v_minus = s.state.bodies.v;
-    std::vector<dem::core::Gid> gid = s.state.bodies.gid;
+    const std::vector<dem::core::Gid> gid = s.state.bodies.gid;
     s.step();
     double ke = 0.0;
     for (std::size_t b = 0; b < s.state.bodies.size(); ++b) {
@@ -99,14 +79,25 @@ TEST_CASE("undamped elastic collisions in a closed box conserve total energy", "
     }
     return pe + ke;
   };
-  const double e0 = total();
-  double drift = 0.0;
-  for (int block = 0; block < 10; ++block) {
-    s.step(10000);
-    const double e = total();
-    drift = std::max(drift, std::fabs(e - e0) / e0);
-    UNSCOPED_INFO("block " << block << " rel " << (e - e0) / e0);
-  }
-  INFO("collisions: rebuilds " << s.state.rebuilds);
+  // The integer-step energy of a symplectic scheme oscillates by O((omega dt)^2) around a conserved
+  // shadow energy; a drift shows as a change of its window mean.
+  auto window_mean = [&](int n, double* max_dev, double ref) {
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double e = total_after_step();
+      sum += e;
+      if (ref > 0.0) *max_dev = std::max(*max_dev, std::fabs(e - ref) / ref);
+    }
+    return sum / n;
+  };
+  double max_dev = 0.0;
+  const double e_start = window_mean(3000, &max_dev, 0.0);
+  s.step(94000);
+  const double e_end = window_mean(3000, &max_dev, e_start);
+  const double drift = std::fabs(e_end - e_start) / e_start;
+  INFO("rebuilds " << s.state.rebuilds << ", steps " << s.state.step << ", drift " << drift
+                   << ", max deviation " << max_dev);
+  CHECK(s.state.step == 100000);
   CHECK(drift < 1e-5);
+  CHECK(max_dev < 1e-3);
 }

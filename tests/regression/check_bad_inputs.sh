@@ -1,0 +1,160 @@
+#!/usr/bin/env bash
+# Regression test of bad input (DESIGN.md invariant 5, STYLE.md section 3 "Errors"): every bad
+# case file, mesh or command line in the table below must be rejected before any work, with exit
+# code exactly 2, a message on stderr that names the file/line, the key and what is allowed, and
+# the output folder untouched. Control cases (expected exit 0) make sure dem does not reject all.
+#
+# Usage: check_bad_inputs.sh PATH/TO/dem
+# Environment: DEM_LAUNCHER (e.g. "mpirun -np 1") is put in front of dem; default: none
+# (a singleton MPI run). DEM_CASE_TIMEOUT: seconds per case (default 60).
+#
+# For each case: a fresh output folder OUT holding a sentinel summary.json, a fresh empty working
+# folder as the current directory (so a run that ignores --out and writes out/<name> is caught),
+# then `dem ARGS`. Checks, for expected exit 2: exit code, each expected fragment in stderr, the
+# sentinel byte-identical and alone in OUT, the working folder empty. For expected exit 0: each
+# fragment in stdout, and (run) a new summary.json with a state_hash; (check) nothing written.
+set -u
+
+if [[ $# -ne 1 || ! -x "$1" ]]; then
+  echo "usage: $0 PATH/TO/dem (an executable)" >&2
+  exit 64
+fi
+DEM=$(realpath "$1")
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+CASES="$HERE/bad_inputs"
+read -r -a LAUNCHER <<< "${DEM_LAUNCHER:-}"
+CASE_TIMEOUT=${DEM_CASE_TIMEOUT:-60}
+SCRATCH=$(mktemp -d "${TMPDIR:-/tmp}/dem_bad_inputs.XXXXXX")
+trap 'rm -rf "$SCRATCH"' EXIT
+
+# Expectations, one line per case:  name | exit code | dem arguments | expected fragments
+# Arguments are split on blanks (no quoting); @C@ is the bad_inputs folder, @OUT@ the output
+# folder with the sentinel. Fragments are separated by " ;; " and looked for, verbatim, in stderr
+# (exit 2) or stdout (exit 0).
+EXPECTATIONS=$(cat <<'EOF'
+syntax_error              | 2 | run @C@/syntax_error.toml --out @OUT@              | dem: input error: ;; syntax_error.toml:8:8: ;; not valid TOML ;; expected value
+unknown_key               | 2 | run @C@/unknown_key.toml --out @OUT@               | unknown_key.toml:15: ;; unknown key 'materials[0].frictoin'
+wrong_type                | 2 | run @C@/wrong_type.toml --out @OUT@                | wrong_type.toml:12:11: ;; key 'materials[0].density' ;; heavy ;; expected a number
+negative_radius           | 2 | run @C@/negative_radius.toml --out @OUT@           | negative_radius.toml:34:10: ;; key 'bodies[0].radius' = -0.005 ;; must be > 0 (m)
+zero_density              | 2 | run @C@/zero_density.toml --out @OUT@              | zero_density.toml:12:11: ;; key 'materials[0].density' = 0.0 ;; must be > 0 (kg/m^3)
+empty_region              | 2 | run @C@/empty_region.toml --out @OUT@              | empty_region.toml:33:10: ;; key 'bodies[0].region' ;; empty region: hi[2] ;; must exceed lo[2]
+random_overfull           | 2 | run @C@/random_overfull.toml --out @OUT@           | random_overfull.toml:30:1: ;; bodies[0] ;; count = 500 ;; enlarge the region or lower count
+missing_stl               | 2 | run @C@/missing_stl.toml --out @OUT@               | missing_stl.toml:30:1: ;; walls[1].file ;; no_such_lid.stl ;; no such file
+open_mesh_required_closed | 2 | run @C@/open_mesh_required_closed.toml --out @OUT@ | open_mesh_required_closed.toml:30:1: ;; walls[1].file ;; open_square.stl ;; is not closed ;; require_closed = false
+degenerate_stl            | 2 | run @C@/degenerate_stl.toml --out @OUT@            | degenerate_stl.toml:30:1: ;; walls[1].file ;; degenerate_triangle.stl ;; triangle 2 is degenerate
+dt_above_critical         | 2 | run @C@/dt_above_critical.toml --out @OUT@         | dt_above_critical.toml:7: ;; key 'numerics.dt' = 0.001 ;; exceeds the critical time step ;; allow_dt_above_critical
+stage_without_bound       | 2 | run @C@/stage_without_bound.toml --out @OUT@       | stage_without_bound.toml:38: ;; stages[0] ;; needs max_steps or max_time
+unknown_material          | 2 | run @C@/unknown_material.toml --out @OUT@          | unknown_material.toml:32:12: ;; key 'bodies[0].material' = 'granite' ;; names no [[materials]] entry
+set_unknown_entry         | 2 | run @C@/good.toml --out @OUT@ --set stages.nosuch.max_steps=5 | --set stages.nosuch.max_steps=5 ;; no entry 'nosuch'
+set_value_not_toml        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=abc | --set stages.settle.max_steps=abc ;; not valid TOML ;; strings need quotes
+set_without_equals        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps | --set stages.settle.max_steps ;; expected key=value
+set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set: unknown key 'numerics.skinn'
+cli_unknown_option        | 2 | run @C@/good.toml --out @OUT@ --bogus              | --bogus ;; not expected
+cli_no_subcommand         | 2 | frobnicate @C@/good.toml                           | A subcommand is required
+cli_out_is_a_file         | 2 | run @C@/good.toml --out @OUT@/summary.json         | dem: input error: ;; --out ;; summary.json
+missing_case_file         | 2 | run @C@/no_such_case.toml --out @OUT@              | no_such_case.toml ;; cannot open the case file
+check_missing_case_file   | 2 | check @C@/no_such_case.toml                        | no_such_case.toml ;; cannot open the case file
+check_wrong_type          | 2 | check @C@/wrong_type.toml                          | wrong_type.toml:12:11: ;; key 'materials[0].density' ;; expected a number
+check_open_mesh           | 2 | check @C@/open_mesh_required_closed.toml           | open_mesh_required_closed.toml:30:1: ;; walls[1].file ;; is not closed
+check_dt_above_critical   | 2 | check @C@/dt_above_critical.toml                   | dt_above_critical.toml:7: ;; key 'numerics.dt' ;; exceeds the critical time step
+missing_contact_pair      | 2 | run @C@/missing_contact_pair.toml --out @OUT@      | missing_contact_pair.toml ;; contact_pairs ;; grain ;; sand
+stage_kratio_zero         | 2 | run @C@/stage_kratio_zero.toml --out @OUT@         | stage_kratio_zero.toml:40: ;; stages[0].materials.grain.kratio ;; must be > 0
+lattice_count_zero        | 2 | run @C@/lattice_count_zero.toml --out @OUT@        | lattice_count_zero.toml:35: ;; key 'bodies[0].count' = 0 ;; must be >= 1
+duplicate_stage_name      | 2 | run @C@/duplicate_stage_name.toml --out @OUT@      | duplicate_stage_name.toml:42: ;; key 'stages[1].name' = 'settle' ;; already defined
+check_stage_max_time_inf  | 2 | check @C@/stage_max_time_inf.toml                  | stage_max_time_inf.toml:39: ;; key 'stages[0].max_time' = inf ;; must be
+good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
+good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
+good_check                | 0 | check @C@/good.toml                                | good.toml: valid ;; "dt_mode": "auto"
+EOF
+)
+
+SENTINEL='{"sentinel": "written by check_bad_inputs.sh; dem must not touch it"}'
+failures=()
+n_cases=0
+cases_listing_before=$(cd "$CASES" && ls -A)
+
+trim() {
+  local s=$1
+  s="${s#"${s%%[![:space:]]*}"}"
+  printf '%s' "${s%"${s##*[![:space:]]}"}"
+}
+
+# Records one failed check of case $1 with message $2.
+fail() {
+  failures+=("$1: $2")
+  echo "  FAIL: $2"
+}
+
+# True when folder $1 holds exactly the sentinel summary.json, byte for byte.
+sentinel_intact() {
+  local entries
+  entries=$(cd "$1" && ls -A)
+  [[ "$entries" == "summary.json" ]] && [[ "$(cat "$1/summary.json")" == "$SENTINEL" ]]
+}
+
+run_case() {
+  local name=$1 want_rc=$2 args_text=$3 fragments_text=$4
+  local dir="$SCRATCH/$name" out="$SCRATCH/$name/out" cwd="$SCRATCH/$name/cwd"
+  mkdir -p "$out" "$cwd"
+  printf '%s' "$SENTINEL" > "$out/summary.json"
+  args_text=${args_text//@C@/$CASES}
+  args_text=${args_text//@OUT@/$out}
+  local -a args
+  read -r -a args <<< "$args_text"
+  echo "[$name] dem ${args[*]}"
+  local rc=0
+  (cd "$cwd" && timeout "$CASE_TIMEOUT" "${LAUNCHER[@]}" "$DEM" "${args[@]}") \
+      > "$dir/stdout" 2> "$dir/stderr" || rc=$?
+  local stream="$dir/stderr"
+  [[ "$want_rc" == 0 ]] && stream="$dir/stdout"
+  local failed_before=${#failures[@]}
+  [[ "$rc" == "$want_rc" ]] || fail "$name" "exit code $rc, expected $want_rc"
+  local fragment
+  while [[ -n "$fragments_text" ]]; do
+    if [[ "$fragments_text" == *" ;; "* ]]; then
+      fragment=${fragments_text%% ;; *}
+      fragments_text=${fragments_text#* ;; }
+    else
+      fragment=$fragments_text
+      fragments_text=""
+    fi
+    fragment=$(trim "$fragment")
+    [[ -z "$fragment" ]] && continue
+    grep -qF -- "$fragment" "$stream" || fail "$name" "$(basename "$stream") lacks: $fragment"
+  done
+  if [[ "$want_rc" == 0 && "${args[0]}" == run ]]; then
+    grep -q '"state_hash"' "$out/summary.json" 2>/dev/null ||
+      fail "$name" "the run wrote no new summary.json with a state_hash into --out"
+    [[ -s "$out/series.csv" ]] || fail "$name" "the run wrote no series.csv into --out"
+  else
+    sentinel_intact "$out" ||
+      fail "$name" "output folder touched: now holds [$(cd "$out" && ls -A | tr '\n' ' ')]"
+  fi
+  [[ -z "$(ls -A "$cwd")" ]] ||
+    fail "$name" "files written into the working folder: $(cd "$cwd" && ls -A | tr '\n' ' ')"
+  if [[ ${#failures[@]} -gt $failed_before ]]; then
+    echo "  stderr: $(head -c 1500 "$dir/stderr")"
+  else
+    echo "  ok"
+  fi
+}
+
+while IFS='|' read -r name want_rc args_text fragments_text; do
+  name=$(trim "$name")
+  [[ -z "$name" || "$name" == \#* ]] && continue
+  n_cases=$((n_cases + 1))
+  run_case "$name" "$(trim "$want_rc")" "$(trim "$args_text")" "$fragments_text"
+done <<< "$EXPECTATIONS"
+
+[[ "$(cd "$CASES" && ls -A)" == "$cases_listing_before" ]] ||
+  failures+=("bad_inputs folder: files were created next to the case files")
+
+echo
+if [[ ${#failures[@]} -eq 0 ]]; then
+  echo "all $n_cases cases behaved as expected"
+  exit 0
+fi
+printf '%s\n' "${failures[@]}" | cut -d: -f1 | uniq > "$SCRATCH/failed_cases"
+echo "$(wc -l < "$SCRATCH/failed_cases") of $n_cases cases failed ($(tr '\n' ' ' < "$SCRATCH/failed_cases")):"
+printf '  %s\n' "${failures[@]}"
+exit 1

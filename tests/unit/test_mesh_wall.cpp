@@ -1,0 +1,217 @@
+// Triangle-mesh walls through the production wall machinery (core::Wall of kind kMesh, wall
+// contact list, wall kernel, exact wall reactions): a sphere rolling across the seam of a flat
+// two-triangle plate, a plate against the equivalent plane, and spheres pushed off a convex edge
+// and a vertex of a cube (MODELS.md section 0: the normal points from the closest wall point to
+// the centre).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/linear_contact.hpp"
+#include "support/scenario.hpp"
+
+using dem::core::Vec3;
+using dem::testing::Scenario;
+
+namespace {
+
+using Soup = std::vector<std::array<Vec3, 3>>;
+
+// Two triangles o, o+u, o+u+v and o, o+u+v, o+v: a parallelogram with normal along u x v; its
+// diagonal runs from o to o+u+v.
+void add_quad(Soup& soup, const Vec3& o, const Vec3& u, const Vec3& v) {
+  soup.push_back({o, o + u, o + u + v});
+  soup.push_back({o, o + u + v, o + v});
+}
+
+// Axis-aligned cube [origin, origin + side]^3, 12 triangles with outward normals.
+Soup cube_soup(const Vec3& origin, double side) {
+  const Vec3 x = side * Vec3::UnitX(), y = side * Vec3::UnitY(), z = side * Vec3::UnitZ();
+  Soup soup;
+  add_quad(soup, origin + z, x, y);  // top, +z
+  add_quad(soup, origin, y, x);      // bottom, -z
+  add_quad(soup, origin + x, y, z);  // +x
+  add_quad(soup, origin, z, y);      // -x
+  add_quad(soup, origin + y, z, x);  // +y
+  add_quad(soup, origin, x, z);      // -y
+  return soup;
+}
+
+// The square [-half, half]^2 in the plane z = 0; its seam is the diagonal y = x.
+Soup square_plate(double half) {
+  Soup soup;
+  add_quad(soup, Vec3(-half, -half, 0), Vec3(2 * half, 0, 0), Vec3(0, 2 * half, 0));
+  return soup;
+}
+
+double sphere_mass(double r, double density = 2650.0) {
+  return density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+int touch_count(const dem::core::State& s) {
+  int n = 0;
+  for (std::size_t e = 0; e < s.wall_contacts.size(); ++e) n += s.wall_contacts.n_touch[e];
+  return n;
+}
+
+// The first touch of the single sphere (its normal), or zero if there is none.
+Vec3 first_touch_normal(const dem::core::State& s) {
+  for (std::size_t e = 0; e < s.wall_contacts.size(); ++e)
+    if (s.wall_contacts.n_touch[e] > 0)
+      return s.wall_contacts.touch[e * dem::core::kMaxWallTouches].normal;
+  return Vec3::Zero();
+}
+
+}  // namespace
+
+// Rolling down a slope of angle theta (gravity tilted, plate flat): rolling without slip needs
+// the static friction force (2/7) m g sin(theta) up the slope, and the normal force is
+// m g cos(theta). The sphere rolls along x at y = 0 and crosses the seam y = x at x = 0. A bump
+// would show in the normal force, a lost shear history as a drop of the friction force.
+TEST_CASE("sphere rolling across the seam of a two-triangle mesh plate feels no bump",
+          "[unit][mesh][wall]") {
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.5);
+  mat.damp_normal = 0.3;  // settle the start-up oscillations of both springs
+  mat.damp_shear = 0.3;
+  Scenario s(mat);
+  const double r = 0.0085, g = 9.81, theta = 10.0 * std::numbers::pi / 180.0;
+  const double m = sphere_mass(r);
+  const double kn = dem::core::linear_kn_wall(318e6, r);
+  const double normal = m * g * std::cos(theta), friction = 2.0 / 7.0 * m * g * std::sin(theta);
+  const double v0 = 0.2, x0 = -0.005;
+  s.add_sphere(Vec3(x0, 0, r - normal / kn), r, Vec3(v0, 0, 0));
+  s.state.bodies.w[0] = Vec3(0, v0 / r, 0);  // rolling from the start
+  s.add_mesh_wall(square_plate(0.05), "plate");
+  s.state.gravity = Vec3(g * std::sin(theta), 0, -g * std::cos(theta));
+  s.set_dt(2e-6);
+  s.start();
+  s.step(5000);  // 10 ms: the transients die out, the sphere is still 3 mm before the seam
+  REQUIRE(s.state.bodies.x[0].x() < -2.0 * r);
+
+  double dev_near = 0.0, dev_far = 0.0;  // max |Fn - m g cos| / (m g cos) near / away from seam
+  double fs_min_near = 1e300, fs_max_jump = 0.0, fs_dev = 0.0;
+  int wrong_touch_count = 0, near_steps = 0;
+  double fx_prev = s.state.walls[0].force.x();
+  while (s.state.bodies.x[0].x() < 3.0 * r) {
+    s.step();
+    const Vec3 f = s.state.walls[0].force;  // reaction on the wall
+    const Vec3 c = s.state.bodies.x[0];
+    if (touch_count(s.state) != 1) ++wrong_touch_count;
+    const double dev = std::fabs(-f.z() - normal) / normal;
+    const bool near = std::fabs(c.x() - c.y()) / std::sqrt(2.0) < 0.5 * r;  // contact near seam
+    (near ? dev_near : dev_far) = std::max(near ? dev_near : dev_far, dev);
+    if (near) {
+      ++near_steps;
+      fs_min_near = std::min(fs_min_near, f.x());
+    }
+    fs_dev = std::max(fs_dev, std::fabs(f.x() - friction) / friction);
+    fs_max_jump = std::max(fs_max_jump, std::fabs(f.x() - fx_prev) / friction);
+    fx_prev = f.x();
+  }
+  INFO("normal deviation near the seam " << dev_near << ", away " << dev_far);
+  INFO("friction: min near the seam " << fs_min_near / friction << " of the expected, max jump "
+                                      << fs_max_jump << ", max deviation " << fs_dev);
+  REQUIRE(near_steps > 100);
+  CHECK(wrong_touch_count == 0);
+  CHECK(dev_far < 1e-6);
+  CHECK(dev_near < 1e-6);
+  CHECK(dev_near <= 10.0 * dev_far + 1e-12);
+  CHECK(fs_min_near > 0.99 * friction);
+  CHECK(fs_max_jump < 1e-3);
+  CHECK(fs_dev < 1e-2);
+}
+
+TEST_CASE("a two-triangle mesh plate gives the contact force of the equivalent plane",
+          "[unit][mesh][wall]") {
+  const double r = 0.0085;
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.32);
+  SECTION("at rest under gravity") {
+    mat.local_damping = 0.7;
+    Scenario plane(mat), mesh(mat);
+    for (Scenario* s : {&plane, &mesh}) {
+      s->add_sphere(Vec3(0.003, -0.002, r + 1e-4), r);
+      s->state.gravity = Vec3(0, 0, -9.81);
+      s->set_dt(5e-6);
+    }
+    plane.add_plane(Vec3::Zero(), Vec3::UnitZ());
+    mesh.add_mesh_wall(square_plate(0.05));
+    plane.start();
+    mesh.start();
+    plane.step(100000);
+    mesh.step(100000);
+    const double mg = sphere_mass(r) * 9.81;
+    CHECK(mesh.state.walls[0].force.z() == Approx(-mg).epsilon(1e-9));
+    CHECK((mesh.state.walls[0].force - plane.state.walls[0].force).norm() < 1e-9 * mg);
+  }
+  SECTION("step by step through an oblique bounce with friction") {
+    Scenario plane(mat), mesh(mat);
+    for (Scenario* s : {&plane, &mesh}) {
+      s->add_sphere(Vec3(0.003, -0.002, r + 1e-5), r, Vec3(0.3, 0.1, -0.2));
+      s->state.bodies.w[0] = Vec3(5, -20, 3);
+      s->set_dt(1e-7);
+    }
+    plane.add_plane(Vec3::Zero(), Vec3::UnitZ());
+    mesh.add_mesh_wall(square_plate(0.05));
+    plane.start();
+    mesh.start();
+    double peak = 0.0, worst = 0.0;
+    int contact_steps = 0;
+    for (int k = 0; k < 3000; ++k) {
+      plane.step();
+      mesh.step();
+      const Vec3 fp = plane.state.walls[0].force, fm = mesh.state.walls[0].force;
+      if (fp.norm() > 0.0) ++contact_steps;
+      peak = std::max(peak, fp.norm());
+      worst = std::max(worst, (fp - fm).norm());
+    }
+    INFO("contact steps " << contact_steps << ", peak force " << peak << ", worst difference "
+                          << worst);
+    REQUIRE(contact_steps > 100);
+    CHECK(worst < 1e-9 * peak);
+    CHECK((plane.state.bodies.v[0] - mesh.state.bodies.v[0]).norm() < 1e-9);
+    CHECK((plane.state.bodies.w[0] - mesh.state.bodies.w[0]).norm() < 1e-9 / r);
+  }
+}
+
+// A sphere overlapping a convex feature by delta0, at rest, centre on the line p + s u from the
+// edge (vertex) point p: the force is kn delta0 u along the feature's normal u (not a face
+// normal), and the sphere is pushed off along u with speed delta0 sqrt(kn / m) (energy), no spin.
+TEST_CASE("a sphere pushed off a convex edge or vertex of a cube mesh moves along the feature "
+          "normal",
+          "[unit][mesh][wall]") {
+  const double side = 0.1, r = 0.01, delta0 = 1e-5;
+  const double phi = 30.0 * std::numbers::pi / 180.0;
+  struct Case {
+    const char* name;
+    Vec3 point, normal;
+  };
+  const Case cases[] = {
+      {"edge y = 0, z = side", Vec3(0.5 * side, 0, side), Vec3(0, -std::sin(phi), std::cos(phi))},
+      {"vertex (side, side, side)", Vec3::Constant(side), Vec3(1, 2, 3).normalized()},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    Scenario s(dem::testing::test_material(1e8, 1.5, 0.3));
+    const double m = sphere_mass(r);
+    const double kn = dem::core::linear_kn_wall(1e8, r);
+    s.add_sphere(c.point + (r - delta0) * c.normal, r);
+    s.add_mesh_wall(cube_soup(Vec3::Zero(), side), "cube");
+    s.set_dt(0.01 * std::sqrt(m / kn));
+    s.start();
+    s.step();
+    REQUIRE(touch_count(s.state) == 1);
+    const Vec3 n = first_touch_normal(s.state);
+    CHECK((n - c.normal).norm() < 1e-12);
+    const Vec3 reaction = s.state.walls[0].force;
+    CHECK((reaction + kn * delta0 * c.normal).norm() < 1e-9 * kn * delta0);
+    for (int k = 0; k < 10000 && touch_count(s.state) > 0; ++k) s.step();
+    REQUIRE(touch_count(s.state) == 0);
+    const Vec3 v = s.state.bodies.v[0];
+    CHECK(v.norm() == Approx(delta0 * std::sqrt(kn / m)).epsilon(1e-3));
+    CHECK((v.normalized() - c.normal).norm() < 1e-9);
+    CHECK(s.state.bodies.w[0].norm() < 1e-9 * v.norm() / r);
+  }
+}
