@@ -43,7 +43,12 @@ core::Wall make_wall(const io::WallConfig& w, const std::vector<core::Material>&
     }
     for (auto& tri : soup)
       for (Vec3& v : tri) v *= w.mesh_scale;
-    auto mesh = std::make_shared<core::TriMesh>(core::build_tri_mesh(soup, w.mesh_file));
+    std::shared_ptr<core::TriMesh> mesh;
+    try {
+      mesh = std::make_shared<core::TriMesh>(core::build_tri_mesh(soup, w.mesh_file));
+    } catch (const InputError& e) {
+      throw InputError(str(w.where, ".file: ", e.what()));
+    }
     if (w.require_closed && !core::is_closed(*mesh))
       throw InputError(str(w.where, ".file: mesh ", w.mesh_file,
                            " is not closed (every edge must join exactly two consistently "

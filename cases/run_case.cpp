@@ -36,11 +36,14 @@ struct Prepared {
 };
 
 Prepared prepare(const RunOptions& o, core::Collectives& col, core::Halo& halo) {
+  if (!o.out_dir.empty() && std::filesystem::exists(o.out_dir) &&
+      !std::filesystem::is_directory(o.out_dir))
+    throw InputError(str("--out ", o.out_dir, ": exists and is not a directory"));
   Prepared p{io::read_case_config(o.config_path, o.overrides), {}};
   p.state = build_state(p.config);
   core::rebuild(p.state, halo, col);
   if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
-    throw InputError(str(o.config_path, ": key 'numerics.dt' = ", p.config.dt,
+    throw InputError(str(p.config.dt_where, ": key 'numerics.dt' = ", p.config.dt,
                          ": exceeds the critical time step estimate ", p.state.dt_critical,
                          " s (PFC rule sqrt(m/k) over the initial contacts); lower it, use "
                          "dt = \"auto\", or set numerics.allow_dt_above_critical = true"));
@@ -66,7 +69,12 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   Prepared p = prepare(o, col, *halo);
   const bool root = col.rank() == 0;
   const std::filesystem::path out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
-  if (root) std::filesystem::create_directories(out);
+  if (root) {
+    std::filesystem::create_directories(out);
+    // A summary of an earlier run must not sit next to this run's series (it is rewritten at
+    // the end, atomically).
+    std::filesystem::remove(out / "summary.json");
+  }
   MPI_Barrier(comm);
 
   io::SeriesWriter series;

@@ -73,6 +73,7 @@ struct CaseConfig {
   std::uint64_t seed = 1;
   bool dt_auto = true;
   double dt = 0.0;
+  std::string dt_where;  // FILE:LINE:COL (or --set) of numerics.dt
   double dt_safety = 0.5;
   bool allow_dt_above_critical = false;
   double skin = 0.0;

@@ -16,7 +16,7 @@ namespace {
 
 // --set a.b.c=value: "stages.settle.max_steps=10" selects the [[stages]] entry named settle;
 // "stages.0.max_steps=10" the first one.
-void apply_override(toml::table& root, const std::string& assignment) {
+void apply_override(toml::table& root, const std::string& assignment, OverrideSources& sources) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(str("--set ", assignment, ": expected key=value"));
@@ -32,21 +32,26 @@ void apply_override(toml::table& root, const std::string& assignment) {
   std::stringstream in(path);
   for (std::string p; std::getline(in, p, '.');) parts.push_back(p);
   toml::node* current = &root;
+  std::string key_path;  // in the reader's form: stages[1].materials.gravel.friction
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     toml::node* next = nullptr;
     if (toml::table* t = current->as_table()) {
       next = t->get(parts[k]);
       if (!next) next = &t->insert_or_assign(parts[k], toml::table{}).first->second;
+      key_path += (key_path.empty() ? "" : ".") + parts[k];
     } else if (toml::array* a = current->as_array()) {
       char* end = nullptr;
       const long index = std::strtol(parts[k].c_str(), &end, 10);
       if (*end == '\0' && index >= 0 && static_cast<std::size_t>(index) < a->size()) {
         next = a->get(index);
+        key_path += str("[", index, "]");
       } else {
-        for (toml::node& e : *a)
-          if (toml::table* et = e.as_table(); et && et->get("name") &&
-                                               et->get("name")->value_or(std::string()) == parts[k])
-            next = &e;
+        for (std::size_t e = 0; e < a->size(); ++e)
+          if (toml::table* et = (*a)[e].as_table(); et && et->get("name") &&
+                                                    et->get("name")->value_or(std::string()) == parts[k]) {
+            next = &(*a)[e];
+            key_path += str("[", e, "]");
+          }
       }
     }
     if (!next) throw InputError(str("--set ", assignment, ": no entry '", parts[k], "' in '", path, "'"));
@@ -55,6 +60,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
   toml::table* target = current->as_table();
   if (!target) throw InputError(str("--set ", assignment, ": '", path, "' does not name a table key"));
   target->insert_or_assign(parts.back(), *parsed.get("v"));
+  sources[(key_path.empty() ? "" : key_path + ".") + parts.back()] = assignment;
 }
 
 core::Material read_material(const TomlTable& t, bool is_pair) {
@@ -122,6 +128,7 @@ std::string resolve_relative(const std::string& config_file, const std::string& 
 }
 
 void read_walls(const TomlTable& root, CaseConfig& c);
+void require_contact_pairs(const CaseConfig& c);
 void read_bodies(const TomlTable& root, CaseConfig& c);
 void read_stages(const TomlTable& root, CaseConfig& c);
 
@@ -137,10 +144,11 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     throw InputError(str(path, ":", e.source().begin.line, ":", e.source().begin.column,
                          ": not valid TOML: ", e.description()));
   }
-  for (const std::string& o : overrides) apply_override(root, o);
+  auto sources = std::make_shared<OverrideSources>();
+  for (const std::string& o : overrides) apply_override(root, o, *sources);
   CaseConfig c;
   c.file = path;
-  const TomlTable top(root, path, "");
+  const TomlTable top(root, path, "", sources);
   if (auto t = top.table("case")) {
     c.name = t->string("name", std::filesystem::path(path).stem().string());
     const std::int64_t seed = t->integer("seed", 1);
@@ -157,6 +165,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     c.dt_auto = true;
   } else if (auto dt = num->number_or_string("dt", &dt_text)) {
     c.dt_auto = false;
+    c.dt_where = num->location_of("dt");
     c.dt = *dt;
     num->require(c.dt > 0.0 && std::isfinite(c.dt), "dt", "must be > 0 (s) or \"auto\"");
   } else {
@@ -188,6 +197,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
   }
   read_walls(top, c);
   read_bodies(top, c);
+  require_contact_pairs(c);
   read_stages(top, c);
   if (auto t = top.table("output")) {
     c.output.series_interval = t->integer("series_interval", 100);
@@ -253,6 +263,23 @@ void read_walls(const TomlTable& top, CaseConfig& c) {
   }
 }
 
+// Two different solid materials in contact need an explicit law (core/material.hpp).
+void require_contact_pairs(const CaseConfig& c) {
+  for (std::size_t a = 0; a < c.bodies.size(); ++a)
+    for (std::size_t b = a + 1; b < c.bodies.size(); ++b) {
+      const std::string& ma = c.bodies[a].material;
+      const std::string& mb = c.bodies[b].material;
+      if (ma == mb) continue;
+      bool found = false;
+      for (const core::PairOverride& p : c.pairs)
+        found |= (p.a == ma && p.b == mb) || (p.a == mb && p.b == ma);
+      if (!found)
+        throw InputError(str(c.bodies[b].where, ": material '", mb, "' meets material '", ma,
+                             "' of ", c.bodies[a].where, " but no [[contact_pairs]] entry with "
+                             "materials = [\"", ma, "\", \"", mb, "\"] gives their contact law"));
+    }
+}
+
 void read_bodies(const TomlTable& top, CaseConfig& c) {
   for (const TomlTable& t : top.array_of_tables("bodies")) {
     BodyGroupConfig g;
@@ -262,7 +289,9 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
     const int mat = core::find_material(c.materials, g.material);
     t.require(mat >= 0, "material", "names no [[materials]] entry");
     t.require(!c.materials[mat].is_wall, "material", "is a wall material; bodies need a solid one");
-    g.seed = static_cast<std::uint64_t>(t.integer("seed", static_cast<std::int64_t>(c.seed)));
+    const std::int64_t seed = t.integer("seed", static_cast<std::int64_t>(c.seed));
+    t.require(seed >= 0, "seed", "must be >= 0");
+    g.seed = static_cast<std::uint64_t>(seed);
     g.velocity = t.vec3("velocity", core::Vec3::Zero());
     g.velocity_spread = t.number("velocity_spread", 0.0);
     t.require(g.velocity_spread >= 0.0 && std::isfinite(g.velocity_spread), "velocity_spread",
@@ -279,6 +308,7 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
         t.require(g.jitter >= 0.0 && 2.0 * g.jitter < g.spacing - 2.0 * g.radius + 1e-300,
                   "jitter", "must be >= 0 and < (spacing - 2 radius) / 2 (no overlap)");
         g.count = t.integer("count", -1);
+        t.require(g.count == -1 || g.count >= 1, "count", "must be >= 1 (or absent: fill the region)");
       } else {
         if (t.has("radius_range")) {
           const auto r = t.numbers("radius_range", 2);
@@ -306,6 +336,8 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
   for (const TomlTable& t : top.array_of_tables("stages")) {
     StageConfig s;
     s.name = t.string("name");
+    for (const StageConfig& o : c.stages)
+      if (o.name == s.name) t.fail("name", "a stage of this name is already defined (names must be unique)");
     s.max_steps = t.integer("max_steps", -1);
     t.require(s.max_steps == -1 || s.max_steps >= 1, "max_steps", "must be >= 1");
     s.max_time = t.number("max_time", -1.0);
@@ -335,8 +367,12 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
           bool ok = false;
           for (const char* a : allowed) ok |= key == a;
           if (!ok) props->fail(key, "can not be changed by a stage; allowed: friction emod kratio damp_normal damp_shear local_damping");
-          s.material_overrides[name][key] = props->number(key);
-          props->require(s.material_overrides[name][key] >= 0.0, key, "must be >= 0");
+          const double v = props->number(key);
+          s.material_overrides[name][key] = v;
+          if (key == "friction") props->require(v >= 0.0, key, "must be >= 0");
+          if (key == "emod" || key == "kratio") props->require(v > 0.0, key, "must be > 0");
+          if (key == "damp_normal" || key == "damp_shear") props->require(v >= 0.0 && v <= 1.0, key, "must be in [0, 1]");
+          if (key == "local_damping") props->require(v >= 0.0 && v < 1.0, key, "must be in [0, 1)");
         }
       }
     }

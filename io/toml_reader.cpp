@@ -1,5 +1,7 @@
 #include "io/toml_reader.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace dem::io {
@@ -14,8 +16,35 @@ std::string where(const toml::node& node, const std::string& file) {
   return str(file, ":", src.begin.line, ":", src.begin.column);
 }
 
-TomlTable::TomlTable(const toml::table& table, std::string file, std::string path)
-    : table_(table), file_(std::move(file)), path_(std::move(path)) {}
+TomlTable::TomlTable(const toml::table& table, std::string file, std::string path,
+                     std::shared_ptr<const OverrideSources> overrides)
+    : table_(table), file_(std::move(file)), path_(std::move(path)), overrides_(std::move(overrides)) {}
+
+std::string TomlTable::place_of(const toml::node& node, const std::string& key) const {
+  if (overrides_) {
+    const auto it = overrides_->find(key_path(key));
+    if (it != overrides_->end()) return "--set " + it->second;
+  }
+  return where(node, file_);
+}
+
+namespace {
+// Levenshtein distance, to suggest the key a user probably meant.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
 
 std::string TomlTable::key_path(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
@@ -23,7 +52,7 @@ std::string TomlTable::key_path(const std::string& key) const {
 
 std::string TomlTable::place(const std::string& key) const {
   const toml::node* n = table_.get(key);
-  return where(n ? *n : static_cast<const toml::node&>(table_), file_);
+  return place_of(n ? *n : static_cast<const toml::node&>(table_), key);
 }
 
 std::string TomlTable::value_text(const std::string& key) const {
@@ -47,14 +76,22 @@ void TomlTable::require(bool ok, const std::string& key, const std::string& allo
 const toml::node& TomlTable::node(const std::string& key) const {
   read_.insert(key);
   const toml::node* n = table_.get(key);
-  if (!n)
-    throw InputError(str(where(table_, file_), ": missing required key '", key_path(key), "'"));
+  if (!n) {
+    std::string hint;
+    for (const auto& [k, v] : table_)
+      if (edit_distance(std::string(k.str()), key) <= 2)
+        hint = str(" (found '", k.str(), "' at ", where(v, file_), ": a misspelling?)");
+    throw InputError(str(where(table_, file_), ": missing required key '", key_path(key), "'", hint));
+  }
   return *n;
 }
 
 double TomlTable::number(const std::string& key) const {
   const toml::node& n = node(key);
-  if (auto v = n.value_exact<double>()) return *v;
+  if (auto v = n.value_exact<double>()) {
+    if (!std::isfinite(*v)) fail(key, "expected a finite number");
+    return *v;
+  }
   if (auto v = n.value_exact<std::int64_t>()) return static_cast<double>(*v);
   fail(key, "expected a number");
 }
@@ -107,7 +144,9 @@ std::vector<double> TomlTable::numbers(const std::string& key, std::size_t count
 
 core::Vec3 TomlTable::vec3(const std::string& key) const {
   const auto v = numbers(key, 3);
-  return core::Vec3(v[0], v[1], v[2]);
+  const core::Vec3 out(v[0], v[1], v[2]);
+  if (!out.allFinite()) fail(key, "expected three finite numbers");
+  return out;
 }
 
 core::Vec3 TomlTable::vec3(const std::string& key, const core::Vec3& fallback) const {
@@ -131,7 +170,7 @@ std::optional<TomlTable> TomlTable::table(const std::string& key) const {
   if (!has(key)) return std::nullopt;
   const toml::table* t = node(key).as_table();
   if (!t) fail(key, "expected a table");
-  return TomlTable(*t, file_, key_path(key));
+  return TomlTable(*t, file_, key_path(key), overrides_);
 }
 
 std::vector<TomlTable> TomlTable::array_of_tables(const std::string& key) const {
@@ -143,7 +182,7 @@ std::vector<TomlTable> TomlTable::array_of_tables(const std::string& key) const 
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     if (!t) fail(key, "expected an array of tables ([[" + key + "]])");
-    out.emplace_back(*t, file_, str(key_path(key), "[", i, "]"));
+    out.emplace_back(*t, file_, str(key_path(key), "[", i, "]"), overrides_);
   }
   return out;
 }
@@ -170,7 +209,7 @@ void TomlTable::finish() const {
   for (const auto& [k, v] : table_) {
     const std::string key(k.str());
     if (!read_.count(key))
-      throw InputError(str(where(v, file_), ": unknown key '", key_path(key),
+      throw InputError(str(place_of(v, key), ": unknown key '", key_path(key),
                            "' (check the spelling; see docs/CONFIG.md for the allowed keys)"));
   }
 }

@@ -4,6 +4,8 @@
 // Values set on the command line (--set) carry the source "--set" instead of a line.
 #pragma once
 #include <array>
+#include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -18,13 +20,19 @@ namespace dem::io {
 
 std::string where(const toml::node& node, const std::string& file);
 
+// Key paths ("stages[1].max_steps") set by --set, with the assignment text, so that messages
+// about them say "--set stages.settle.max_steps=-3" instead of a line of the file.
+using OverrideSources = std::map<std::string, std::string>;
+
 class TomlTable {
  public:
-  TomlTable(const toml::table& table, std::string file, std::string path);
+  TomlTable(const toml::table& table, std::string file, std::string path,
+            std::shared_ptr<const OverrideSources> overrides = nullptr);
 
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
   std::string location() const { return where(table_, file_); }  // FILE:LINE:COL of the table
+  std::string location_of(const std::string& key) const { return place(key); }
   std::string key_path(const std::string& key) const;
   bool has(const std::string& key) const { return table_.contains(key); }
 
@@ -57,9 +65,12 @@ class TomlTable {
   std::string place(const std::string& key) const;
   std::string value_text(const std::string& key) const;
 
+  std::string place_of(const toml::node& node, const std::string& key) const;
+
   const toml::table& table_;
   std::string file_;
   std::string path_;
+  std::shared_ptr<const OverrideSources> overrides_;
   mutable std::set<std::string> read_;
 };
 

@@ -48,7 +48,7 @@ unknown_material          | 2 | run @C@/unknown_material.toml --out @OUT@       
 set_unknown_entry         | 2 | run @C@/good.toml --out @OUT@ --set stages.nosuch.max_steps=5 | --set stages.nosuch.max_steps=5 ;; no entry 'nosuch'
 set_value_not_toml        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=abc | --set stages.settle.max_steps=abc ;; not valid TOML ;; strings need quotes
 set_without_equals        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps | --set stages.settle.max_steps ;; expected key=value
-set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set: unknown key 'numerics.skinn'
+set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set numerics.skinn=0.1: unknown key 'numerics.skinn'
 cli_unknown_option        | 2 | run @C@/good.toml --out @OUT@ --bogus              | --bogus ;; not expected
 cli_no_subcommand         | 2 | frobnicate @C@/good.toml                           | A subcommand is required
 cli_out_is_a_file         | 2 | run @C@/good.toml --out @OUT@/summary.json         | dem: input error: ;; --out ;; summary.json
@@ -61,7 +61,7 @@ missing_contact_pair      | 2 | run @C@/missing_contact_pair.toml --out @OUT@   
 stage_kratio_zero         | 2 | run @C@/stage_kratio_zero.toml --out @OUT@         | stage_kratio_zero.toml:40: ;; stages[0].materials.grain.kratio ;; must be > 0
 lattice_count_zero        | 2 | run @C@/lattice_count_zero.toml --out @OUT@        | lattice_count_zero.toml:35: ;; key 'bodies[0].count' = 0 ;; must be >= 1
 duplicate_stage_name      | 2 | run @C@/duplicate_stage_name.toml --out @OUT@      | duplicate_stage_name.toml:42: ;; key 'stages[1].name' = 'settle' ;; already defined
-check_stage_max_time_inf  | 2 | check @C@/stage_max_time_inf.toml                  | stage_max_time_inf.toml:39: ;; key 'stages[0].max_time' = inf ;; must be
+check_stage_max_time_inf  | 2 | check @C@/stage_max_time_inf.toml                  | stage_max_time_inf.toml:39: ;; key 'stages[0].max_time' = inf ;; expected a finite number
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
 good_check                | 0 | check @C@/good.toml                                | good.toml: valid ;; "dt_mode": "auto"

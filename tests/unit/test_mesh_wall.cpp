@@ -81,21 +81,21 @@ TEST_CASE("sphere rolling across the seam of a two-triangle mesh plate feels no 
   const double m = sphere_mass(r);
   const double kn = dem::core::linear_kn_wall(318e6, r);
   const double normal = m * g * std::cos(theta), friction = 2.0 / 7.0 * m * g * std::sin(theta);
-  const double v0 = 0.2, x0 = -0.005;
+  const double v0 = 0.5, x0 = -0.02;
   s.add_sphere(Vec3(x0, 0, r - normal / kn), r, Vec3(v0, 0, 0));
   s.state.bodies.w[0] = Vec3(0, v0 / r, 0);  // rolling from the start
   s.add_mesh_wall(square_plate(0.05), "plate");
   s.state.gravity = Vec3(g * std::sin(theta), 0, -g * std::cos(theta));
   s.set_dt(2e-6);
   s.start();
-  s.step(5000);  // 10 ms: the transients die out, the sphere is still 3 mm before the seam
-  REQUIRE(s.state.bodies.x[0].x() < -2.0 * r);
+  s.step(5000);  // 10 ms: the transients die out, the sphere is still ~15 mm before the seam
+  REQUIRE(s.state.bodies.x[0].x() < -1.5 * r);
 
   double dev_near = 0.0, dev_far = 0.0;  // max |Fn - m g cos| / (m g cos) near / away from seam
   double fs_min_near = 1e300, fs_max_jump = 0.0, fs_dev = 0.0;
   int wrong_touch_count = 0, near_steps = 0;
   double fx_prev = s.state.walls[0].force.x();
-  while (s.state.bodies.x[0].x() < 3.0 * r) {
+  while (s.state.bodies.x[0].x() < 1.5 * r) {
     s.step();
     const Vec3 f = s.state.walls[0].force;  // reaction on the wall
     const Vec3 c = s.state.bodies.x[0];

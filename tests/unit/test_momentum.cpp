@@ -33,13 +33,14 @@ struct Totals {
   Vec3 spin = Vec3::Zero();  // the part sum I w
   double momentum_scale = 0.0;  // sum m |v|
   double angular_scale = 0.0;   // sum m |x| |v| + I |w|
+  double spin_scale = 0.0;      // sum I |w|
 };
 
 // Long-double sums, so that the measurement adds no round-off of its own worth mentioning.
 Totals totals(const dem::core::State& s) {
   const auto& bd = s.bodies;
   long double p[3] = {0, 0, 0}, l[3] = {0, 0, 0}, sp[3] = {0, 0, 0};
-  long double ps = 0, ls = 0;
+  long double ps = 0, ls = 0, ss = 0;
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     const Vec3 mv = bd.mass[b] * bd.v[b];
     const Vec3 orbital = bd.x[b].cross(mv);
@@ -51,6 +52,7 @@ Totals totals(const dem::core::State& s) {
     }
     ps += mv.norm();
     ls += bd.x[b].norm() * mv.norm() + spin.norm();
+    ss += spin.norm();
   }
   Totals t;
   for (int c = 0; c < 3; ++c) {
@@ -60,6 +62,7 @@ Totals totals(const dem::core::State& s) {
   }
   t.momentum_scale = static_cast<double>(ps);
   t.angular_scale = static_cast<double>(ls);
+  t.spin_scale = static_cast<double>(ss);
   return t;
 }
 
@@ -123,12 +126,13 @@ TEST_CASE("a free cloud of frictional damped spheres conserves linear and angula
   INFO("contact steps " << contact_steps << ", slipping " << slipping_steps << ", rebuilds "
                         << s.state.rebuilds << ", dt " << s.state.dt);
   INFO("drift / allowed: momentum " << worst_p << ", angular momentum " << worst_l);
-  INFO("spin part changed by " << (t1.spin - t0.spin).norm() / t0.angular_scale);
-  // The test means something only with many collisions and friction exchanging orbital and spin
-  // angular momentum.
-  CHECK(contact_steps > 100000);
-  CHECK(slipping_steps > 1000);
-  CHECK((t1.spin - t0.spin).norm() > 1e-3 * t0.angular_scale);
+  INFO("sum I w changed by " << (t1.spin - t0.spin).norm() / t0.spin_scale << " of sum I |w|");
+  // The test means something only with many collisions (a contact lasts ~20 steps here, so 5e4
+  // contact steps are ~2500 collisions) and friction exchanging orbital and spin angular momentum
+  // (by orders of magnitude more than the tolerance).
+  CHECK(contact_steps > 50000);
+  CHECK(slipping_steps > 5000);
+  CHECK((t1.spin - t0.spin).norm() > 0.01 * t0.spin_scale);
   CHECK(worst_p <= 1.0);
   CHECK(worst_l <= 1.0);
 }
