@@ -33,17 +33,36 @@ class ScopedStage {
   Clock::time_point start_;
 };
 
-// Owned bodies in cell order, so that neighbours in space are neighbours in memory.
+// Spreads the low 21 bits of v so that two zero bits follow each (Morton code helper).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// Owned bodies in Morton (Z) order of their cells, so that neighbours in space are neighbours
+// in memory in all three directions. Array order never changes results (sums are canonical).
 void sort_owned_bodies(State& s) {
   BodyStore& bd = s.bodies;
   if (bd.n_owned < 2) return;
-  CellGrid grid;
   double r_max = 0.0;
   for (std::size_t b = 0; b < bd.n_owned; ++b)
     r_max = std::max(r_max, bd.scale[b] * s.templates[bd.tmpl[b]].bounding_radius);
+  CellGrid grid;
   grid.build(bd.x, bd.n_owned, 2.0 * r_max + s.skin, 4 * bd.n_owned);
-  std::vector<std::size_t> order(grid.items().begin(), grid.items().end());
-  for (std::size_t g = bd.n_owned; g < bd.size(); ++g) order.push_back(g);
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(bd.n_owned);
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    const auto c = grid.coords_of(bd.x[b]);
+    keyed[b] = {spread_bits(c[0]) | spread_bits(c[1]) << 1 | spread_bits(c[2]) << 2, b};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> order(bd.size());
+  for (std::size_t b = 0; b < bd.n_owned; ++b) order[b] = keyed[b].second;
+  for (std::size_t g = bd.n_owned; g < bd.size(); ++g) order[g] = g;
   bd.permute(order);
 }
 
