@@ -13,6 +13,7 @@ json measures_json(const core::Measures& m) {
   return {{"bodies", m.bodies},
           {"contacts", m.contacts},
           {"wall_contacts", m.wall_contacts},
+          {"candidate_pairs", m.candidate_pairs},
           {"kinetic_energy", m.kinetic_energy},
           {"unbalanced_ratio", std::isfinite(m.unbalanced_ratio) ? json(m.unbalanced_ratio) : json(nullptr)},
           {"mean_contact_force", m.mean_contact_force},
@@ -75,6 +76,12 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
     j["bodies_steps_per_second"] = static_cast<double>(timed_steps) * s.bodies.size() / timed_seconds;
   }
   j["final"] = stages.empty() ? json(nullptr) : measures_json(stages.back().final);
+  if (!stages.empty() && stages.back().final.bodies > 0) {  // the peers' benchmark figures
+    const core::Measures& f = stages.back().final;
+    j["contacts_per_particle"] = 2.0 * static_cast<double>(f.contacts) / f.bodies;
+    j["neigh_pairs_per_particle"] = static_cast<double>(f.candidate_pairs) / f.bodies;
+  }
+  j["neigh_builds"] = s.rebuilds;
   json walls = json::array();
   for (const core::Wall& w : s.walls)
     walls.push_back({{"name", w.name}, {"force", vec(w.force)}, {"torque", vec(w.torque)},

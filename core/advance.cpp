@@ -78,35 +78,39 @@ double max_pebble_displacement(const State& s) {
 double estimate_critical_dt(const State& s, Collectives& collectives) {
   const BodyStore& bd = s.bodies;
   const PebbleStore& pb = s.pebbles;
-  std::vector<double> k_tran(bd.n_owned, 0.0), k_rot(bd.n_owned, 0.0);
-  // Shear springs act at lever r (pebble radius); every spring also at the pebble's offset from
-  // the body centre (clumps).
-  auto add = [&](int i, double kn, double ks) {
-    const std::size_t b = pb.body[i];
-    if (b >= bd.n_owned) return;
-    const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
-    k_tran[b] += kn + ks;
-    k_rot[b] += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
-  };
-  for (std::size_t i = 0; i < pb.size(); ++i) {
-    for (int p = s.pairs.first[i]; p < s.pairs.first[i + 1]; ++p) {
-      const int j = s.pairs.partner[p];
-      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
-      const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
-      add(static_cast<int>(i), kn, kn * law.inv_kratio);
-      add(j, kn, kn * law.inv_kratio);
-    }
-  }
-  for (std::size_t e = 0; e < s.wall_contacts.size(); ++e) {
-    const int i = s.wall_contacts.pebble[e];
-    const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
-    const double kn = linear_kn_wall(law.emod, pb.r[i]);
-    add(i, kn, kn * law.inv_kratio);
-  }
+  const PairList& pl = s.pairs;
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     if (bd.dof[b] == kFixAll) continue;
-    double kt = k_tran[b], kr = k_rot[b];
+    // Sums in the canonical gather order (side-1 pairs, side-2 pairs, walls), so the estimate has
+    // the same bits on any rank count. Shear springs act at lever r (pebble radius); every spring
+    // also at the pebble's offset from the body centre (clumps).
+    double kt = 0.0, kr = 0.0;
+    auto add = [&](int i, double kn, double ks) {
+      const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
+      kt += kn + ks;
+      kr += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
+    };
+    auto add_pair = [&](int i, int j, int own) {
+      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
+      const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
+      add(own, kn, kn * law.inv_kratio);
+    };
+    for (int i = pb.body_first[b]; i < pb.body_first[b + 1]; ++i)
+      for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) add_pair(i, pl.partner[p], i);
+    for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
+      const int p = pl.gather_pair[k];
+      const int j = pl.partner[p];
+      const int i = static_cast<int>(std::upper_bound(pl.first.begin(), pl.first.end(), p) -
+                                     pl.first.begin()) - 1;
+      add_pair(i, j, j);
+    }
+    for (int e = s.wall_contacts.body_first[b]; e < s.wall_contacts.body_first[b + 1]; ++e) {
+      const int i = s.wall_contacts.pebble[e];
+      const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
+      const double kn = linear_kn_wall(law.emod, pb.r[i]);
+      add(i, kn, kn * law.inv_kratio);
+    }
     if (kt == 0.0) {  // no neighbour yet: assume one wall-type contact of its own material
       const int i = pb.body_first[b];
       const ContactLaw& law = s.laws.get(pb.material[i], pb.material[i]);

@@ -28,7 +28,9 @@ Measures measure(const State& s, Collectives& col) {
     sums[kUnbalanced].add(bd.f[b].norm());
   }
   const PairList& pl = s.pairs;
+  std::int64_t n_candidates = 0;
   for (std::size_t i = 0; i < pb.n_owned; ++i) {
+    n_candidates += pl.first[i + 1] - pl.first[i];
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
       if (!pl.touching[p]) continue;
       const double f = pl.slot[p].force.norm();
@@ -51,6 +53,7 @@ Measures measure(const State& s, Collectives& col) {
   m.bodies = col.sum(n_bodies);
   m.contacts = col.sum(n_contacts);
   m.wall_contacts = col.sum(n_wall);
+  m.candidate_pairs = col.sum(n_candidates);
   m.kinetic_energy = sums[kKinetic].value();
   m.max_contact_force = col.max(max_force);
   m.max_speed = std::sqrt(col.max(max_speed2));

@@ -16,6 +16,7 @@ struct Measures {
   std::int64_t bodies = 0;          // free (not fully fixed) bodies
   std::int64_t contacts = 0;        // touching pebble pairs
   std::int64_t wall_contacts = 0;   // touching pebble-wall contacts
+  std::int64_t candidate_pairs = 0; // pebble pairs in the neighbour list (within reach)
   double kinetic_energy = 0.0;      // translational + rotational, J (half-step velocities)
   double mean_unbalanced_force = 0.0;
   double mean_contact_force = 0.0;  // over pebble-pebble and pebble-wall contacts

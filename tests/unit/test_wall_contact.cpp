@@ -36,3 +36,41 @@ TEST_CASE("undamped sphere bouncing on a plane keeps its rebound height", "[unit
   s.step(20000);
   CHECK(s.state.bodies.v[0].z() == Approx(0.5).epsilon(1e-3));
 }
+
+TEST_CASE("a body with prescribed velocity keeps it through a collision", "[unit][dof]") {
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.32);
+  Scenario s(mat);
+  const double r = 0.0085;
+  s.add_sphere(Vec3(0, 0, 0), r, Vec3(0.2, 0, 0));  // driven
+  s.add_sphere(Vec3(2 * r + 2e-4, 0.3 * r, 0), r);  // struck off-centre
+  s.state.bodies.dof[0] = dem::core::kFixAll;
+  s.set_dt(2e-7);
+  s.start();
+  s.step(20000);
+  const std::size_t driven = s.index_of(1), struck = s.index_of(2);
+  CHECK(s.state.bodies.v[driven] == Vec3(0.2, 0, 0));  // exactly: no force is applied to it
+  CHECK(s.state.bodies.w[driven] == Vec3::Zero());
+  CHECK(s.state.bodies.x[driven].x() == Approx(0.2 * s.state.time).epsilon(1e-12));
+  CHECK(s.state.bodies.v[struck].x() > 0.1);  // it was hit and pushed along
+}
+
+TEST_CASE("a moving plane wall pushes a sphere and reports the reaction", "[unit][wall]") {
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.0);
+  Scenario s(mat);
+  const double r = 0.0085;
+  s.add_sphere(Vec3(r + 1e-4, 0, 0), r);
+  dem::core::Wall& w = s.add_plane(Vec3::Zero(), Vec3::UnitX());
+  w.velocity = Vec3(0.05, 0, 0);
+  s.set_dt(2e-7);
+  s.start();
+  double max_reaction = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    s.step();
+    max_reaction = std::max(max_reaction, -s.state.walls[0].force.x());
+  }
+  // An elastic hit by a wall at speed u sends the sphere away at 2u.
+  CHECK(s.state.bodies.v[0].x() == Approx(0.1).epsilon(1e-3));
+  CHECK(s.state.walls[0].origin.x() == Approx(0.05 * s.state.time).epsilon(1e-9));
+  CHECK(max_reaction > 0.0);
+  CHECK(s.state.walls[0].force.norm() == 0.0);  // separated by now
+}
