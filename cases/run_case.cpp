@@ -13,6 +13,7 @@
 #include "cases/summary.hpp"
 #include "io/case_config.hpp"
 #include "parallel/mpi_collectives.hpp"
+#include "parallel/mpi_halo.hpp"
 #include "parallel/single_rank_halo.hpp"
 
 namespace dem::cases {
@@ -22,26 +23,34 @@ using core::str;
 
 namespace {
 
-std::unique_ptr<core::Halo> make_halo(core::Collectives& col) {
-  if (col.size() != 1)
-    throw InputError(str("this build runs on one rank only (got ", col.size(),
-                         "); the MPI domain decomposition is not built yet: use mpirun -np 1"));
-  return std::make_unique<par::SingleRankHalo>();
+// One rank: no halo traffic at all. More: blocks partitioned by METIS, ghosts and migration.
+std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
+                                      const core::State& state) {
+  if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
+  const double reach = par::interaction_reach(state, col);
+  try {
+    return std::make_unique<par::MpiHalo>(comm, par::initial_partition(comm, state, reach), reach);
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const core::InvariantError*>(&e)) throw;
+    throw InputError(str("cannot decompose the domain over ", col.size(), " ranks: ", e.what()));
+  }
 }
 
 // Builds and validates everything a run needs; throws InputError before any output exists.
 struct Prepared {
   io::CaseConfig config;
   core::State state;
+  std::unique_ptr<core::Halo> halo;
 };
 
-Prepared prepare(const RunOptions& o, core::Collectives& col, core::Halo& halo) {
+Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
   if (!o.out_dir.empty() && std::filesystem::exists(o.out_dir) &&
       !std::filesystem::is_directory(o.out_dir))
     throw InputError(str("--out ", o.out_dir, ": exists and is not a directory"));
-  Prepared p{io::read_case_config(o.config_path, o.overrides), {}};
+  Prepared p{io::read_case_config(o.config_path, o.overrides), {}, nullptr};
   p.state = build_state(p.config);
-  core::rebuild(p.state, halo, col);
+  p.halo = make_halo(comm, col, p.state);
+  core::rebuild(p.state, *p.halo, col);
   if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
     throw InputError(str(p.config.dt_where, ": key 'numerics.dt' = ", p.config.dt,
                          ": exceeds the critical time step estimate ", p.state.dt_critical,
@@ -54,8 +63,7 @@ Prepared prepare(const RunOptions& o, core::Collectives& col, core::Halo& halo) 
 
 void check_case(const RunOptions& o, MPI_Comm comm) {
   par::MpiCollectives col(comm);
-  auto halo = make_halo(col);
-  Prepared p = prepare(o, col, *halo);
+  Prepared p = prepare(o, comm, col);
   if (col.rank() == 0) {
     std::printf("%s: valid\n", o.config_path.c_str());
     std::printf("%s\n", resolved_parameters(p.config, p.state).dump(2).c_str());
@@ -65,8 +73,8 @@ void check_case(const RunOptions& o, MPI_Comm comm) {
 void run_case(const RunOptions& o, MPI_Comm comm) {
   const auto start = std::chrono::steady_clock::now();
   par::MpiCollectives col(comm);
-  auto halo = make_halo(col);
-  Prepared p = prepare(o, col, *halo);
+  Prepared p = prepare(o, comm, col);
+  core::Halo& halo = *p.halo;
   const bool root = col.rank() == 0;
   const std::filesystem::path out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
   if (root) {
@@ -82,7 +90,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   std::unique_ptr<io::SnapshotWriter> snapshots;
   if (p.config.output.snapshots) snapshots = std::make_unique<io::SnapshotWriter>(comm, out);
   core::StageTimers timers;
-  RunContext run{p.config, p.state, *halo, col, timers, series, snapshots.get(), root && !o.quiet};
+  RunContext run{p.config, p.state, halo, col, timers, series, snapshots.get(), root && !o.quiet};
   if (run.verbose)
     std::printf("case %s: %zu bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
                 p.config.name.c_str(), p.state.bodies.size(), p.state.walls.size(),

@@ -127,23 +127,33 @@ double estimate_critical_dt(const State& s, Collectives& collectives) {
 
 void rebuild(State& s, Halo& halo, Collectives& collectives) {
   const bool had_lists = !s.pairs.first.empty();
-  std::vector<KeyedHistory> saved;
-  std::vector<KeyedWallHistory> saved_walls;
   if (had_lists) {
-    saved = save_histories(s.pairs, s.pebbles);
-    saved_walls = save_wall_histories(s.wall_contacts, s.pebbles);
+    s.carried_histories = save_histories(s.pairs, s.pebbles);
+    s.carried_wall_histories = save_wall_histories(s.wall_contacts, s.pebbles);
   }
   halo.migrate(s);
+  // Arrived copies of a pair's history equal the local one bit for bit (both ranks computed it
+  // from identical inputs): keep one.
+  auto key_less = [](const KeyedHistory& a, const KeyedHistory& b) {
+    return a.key1 != b.key1 ? a.key1 < b.key1 : a.key2 < b.key2;
+  };
+  auto key_equal = [](const KeyedHistory& a, const KeyedHistory& b) {
+    return a.key1 == b.key1 && a.key2 == b.key2;
+  };
+  std::sort(s.carried_histories.begin(), s.carried_histories.end(), key_less);
+  s.carried_histories.erase(
+      std::unique(s.carried_histories.begin(), s.carried_histories.end(), key_equal),
+      s.carried_histories.end());
   sort_owned_bodies(s);
   halo.exchange_ghosts(s);
   layout_pebbles(s.pebbles, s.bodies, s.templates);
   build_pair_list(s.pairs, s.pebbles, s.skin, s.grid);
   build_gather_lists(s.pairs, s.pebbles, s.bodies.n_owned);
   build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, s.skin);
-  if (had_lists) {
-    restore_histories(s.pairs, s.pebbles, saved);
-    restore_wall_histories(s.wall_contacts, s.pebbles, std::move(saved_walls));
-  }
+  restore_histories(s.pairs, s.pebbles, s.carried_histories);
+  restore_wall_histories(s.wall_contacts, s.pebbles, std::move(s.carried_wall_histories));
+  s.carried_histories.clear();
+  s.carried_wall_histories.clear();
   s.pebble_x_rebuild.assign(s.pebbles.x.begin(), s.pebbles.x.begin() + s.pebbles.n_owned);
   for (Wall& w : s.walls) w.mark_rebuild();
   s.dt_critical = estimate_critical_dt(s, collectives);

@@ -141,7 +141,12 @@ void gather_forces(State& s) {
     }
     // Side 2: the body gets +F. Slots of pairs not touching hold a zero force (and a finite
     // point), so they add exact zeros: no branch.
-    for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
+    const int k_end = pl.gather_first[b + 1];
+    for (int k = pl.gather_first[b]; k < k_end; ++k) {
+      // Slots of side 2 are scattered in memory: fetch a few ahead (the next bodies' lists
+      // follow this one in gather_pair).
+      if (k + 8 < static_cast<int>(pl.gather_pair.size()))
+        __builtin_prefetch(&pl.slot[pl.gather_pair[k + 8]]);
       const PairSlot& slot = pl.slot[pl.gather_pair[k]];
       f += slot.force;
       t += (slot.point - xb).cross(slot.force);

@@ -35,6 +35,10 @@ struct State {
   WallContactList wall_contacts;
   CellGrid grid;
   std::vector<Vec3> pebble_x_rebuild;  // owned pebble positions at the last rebuild
+  // Histories in transit during a rebuild: saved from the old lists, joined by those arriving
+  // with migrating bodies (Halo::migrate), restored onto the new lists. Empty between rebuilds.
+  std::vector<KeyedHistory> carried_histories;
+  std::vector<KeyedWallHistory> carried_wall_histories;
 
   Vec3 gravity = Vec3::Zero();
   double skin = 0.0;

@@ -10,18 +10,21 @@
 // BlockPartition: the owner (rank) of every block. partition() is collective: the per-block work
 // of every rank is summed exactly (integer MPI_Allreduce), rank 0 partitions the block graph
 // (26-neighbourhood, vertex weight = work + 1 so empty blocks still count, edge weight 1) with
-// METIS_PartGraphKway (fixed seed, contiguous parts where METIS manages, else plain k-way) and
-// broadcasts the owners, so every rank holds the same vector; the same inputs give the same
-// partition on every run. slabs() is a forced split by block index along one axis (for tests of
-// partition independence). Errors are thrown on every rank together: InputError when there are
-// more ranks than blocks (names both numbers), RuntimeFault when METIS fails (names its code).
-// Lifetime: a partition is a value; a rebalance builds a new one. Units: SI (metres).
+// METIS_PartGraphKway (fixed seed, contiguous parts where METIS manages, else plain k-way; a part
+// METIS leaves empty takes one peripheral block of the largest part) and broadcasts the owners,
+// so every rank holds the same vector; the same inputs give the same partition on every run.
+// method() is metis_contiguous only when every part was checked to be connected. slabs() is a
+// forced split by block index along one axis (for tests of partition independence). Errors are
+// thrown on every rank together: InputError when there are more ranks than blocks (names both
+// numbers), RuntimeFault when METIS fails (names its code). Lifetime: a partition is a value; a
+// rebalance builds a new one. Units: SI (metres).
 #pragma once
 #include <mpi.h>
 
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/types.hpp"
@@ -30,8 +33,8 @@ namespace dem::par {
 
 using core::Vec3;
 
-constexpr int kBlocksPerRank = 100;   // DESIGN.md: about 50-200 blocks per rank
-constexpr int kMaxBlocks = 1 << 22;   // keeps the block graph (26 edges a block) small for METIS
+constexpr int kBlocksPerRank = 100;  // DESIGN.md: about 50-200 blocks per rank
+constexpr int kMaxBlocks = 1 << 22;  // keeps the block graph (26 edges a block) small for METIS
 
 struct BlockGrid {
   Vec3 lo = Vec3::Zero();          // lower corner of the box
@@ -62,7 +65,8 @@ struct BlockGridRequest {
 
 // The grid of cubic-ish blocks closest to the request: blocks of edge >= min_block_edge on every
 // axis (the box is cut into whole blocks), the fewest blocks that reach blocks_per_rank * nranks
-// (capped at max_blocks), or as many as the minimum edge allows. Throws InputError on a bad request.
+// (capped at max_blocks), or as many as the minimum edge allows. Throws InputError on a bad
+// request.
 BlockGrid make_block_grid(const BlockGridRequest& request);
 
 class BlockPartition {
@@ -88,7 +92,8 @@ class BlockPartition {
   double imbalance(std::span<const std::int64_t> global_weights) const;
 
   Method method() const { return method_; }
-  double partition_seconds() const { return partition_seconds_; }  // METIS on rank 0; 0 otherwise
+  // Seconds rank 0 spent building the graph, in METIS and checking the parts; 0 without METIS.
+  double partition_seconds() const { return partition_seconds_; }
 
   friend bool operator==(const BlockPartition& a, const BlockPartition& b) {
     return a.nranks_ == b.nranks_ && a.owner_ == b.owner_;
@@ -97,7 +102,10 @@ class BlockPartition {
  private:
   BlockPartition(const BlockGrid& grid, int nranks, std::vector<int> owner, Method method,
                  double seconds)
-      : grid_(grid), nranks_(nranks), owner_(std::move(owner)), method_(method),
+      : grid_(grid),
+        nranks_(nranks),
+        owner_(std::move(owner)),
+        method_(method),
         partition_seconds_(seconds) {}
 
   BlockGrid grid_;

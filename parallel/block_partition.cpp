@@ -1,0 +1,362 @@
+#include "parallel/block_partition.hpp"
+
+#include <metis.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/errors.hpp"
+#include "parallel/mpi_check.hpp"
+
+static_assert(sizeof(idx_t) * 8 == DEM_METIS_IDX_WIDTH, "metis.h and the configure check disagree");
+
+namespace dem::par {
+namespace {
+
+using core::InputError;
+using core::str;
+
+constexpr idx_t kMetisSeed = 20240601;  // fixed: the same graph gives the same parts every run
+constexpr idx_t kMetisUfactor = 50;     // allowed imbalance 1.05 of the vertex weights
+// METIS sums vertex weights in idx_t; larger totals are scaled down to this (still exact ints).
+constexpr std::int64_t kMaxTotalVertexWeight = std::int64_t{1} << 28;
+// Per-rank weights above this are refused, so the sum over ranks cannot overflow int64.
+constexpr std::int64_t kMaxLocalWeight = std::int64_t{1} << 40;
+
+InputError too_many_ranks(int nranks, std::int64_t blocks, const char* where) {
+  return InputError(str(nranks, " ranks but only ", blocks, " blocks", where,
+                        ": use fewer ranks, a larger domain or a smaller minimum block edge"));
+}
+
+void check_grid(const BlockGrid& grid) {
+  for (int d = 0; d < 3; ++d) {
+    DEM_CHECK(grid.dims[d] >= 1, "block grid dims[", d, "] = ", grid.dims[d]);
+    DEM_CHECK(grid.block_size[d] > 0.0, "block grid block_size[", d, "] = ", grid.block_size[d]);
+  }
+  const double blocks = double(grid.dims[0]) * grid.dims[1] * grid.dims[2];
+  DEM_CHECK(blocks <= double(std::numeric_limits<int>::max() / 27), "too many blocks: ", blocks);
+}
+
+// Number of blocks along each axis for a block edge of at least h (double: no overflow).
+std::array<double, 3> dims_for(const Vec3& extent, double h) {
+  std::array<double, 3> n{};
+  for (int d = 0; d < 3; ++d) n[d] = std::max(1.0, std::floor(extent[d] / h));
+  return n;
+}
+
+double count_for(const Vec3& extent, double h) {
+  const auto n = dims_for(extent, h);
+  return n[0] * n[1] * n[2];
+}
+
+const char* metis_meaning(int rc) {
+  switch (rc) {
+    case METIS_ERROR_INPUT:
+      return "METIS_ERROR_INPUT (erroneous inputs or options)";
+    case METIS_ERROR_MEMORY:
+      return "METIS_ERROR_MEMORY (insufficient memory)";
+    case METIS_ERROR:
+      return "METIS_ERROR (some other error)";
+    default:
+      return "an unknown METIS return code";
+  }
+}
+
+// The block graph in METIS's CSR form: 26-neighbourhood, edge weights 1 (left implicit).
+struct BlockGraph {
+  std::vector<idx_t> xadj, adjncy, vwgt;
+};
+
+BlockGraph block_graph(const BlockGrid& grid, std::span<const std::int64_t> weights) {
+  const int n = grid.count();
+  BlockGraph graph;
+  graph.xadj.reserve(n + 1);
+  graph.adjncy.reserve(std::size_t(n) * 26);
+  graph.xadj.push_back(0);
+  for (int b = 0; b < n; ++b) {
+    grid.for_each_neighbour(b, [&](int other) { graph.adjncy.push_back(idx_t(other)); });
+    graph.xadj.push_back(idx_t(graph.adjncy.size()));
+  }
+  // Vertex weight = work + 1, scaled (exactly, in 128-bit integers) when the total is too big.
+  __int128 total_work = 0;
+  for (const std::int64_t w : weights) total_work += w;
+  const bool scale = total_work + n > kMaxTotalVertexWeight;
+  const __int128 budget = kMaxTotalVertexWeight - n;
+  graph.vwgt.resize(n);
+  for (int b = 0; b < n; ++b) {
+    const __int128 w = scale ? weights[b] * budget / total_work : weights[b];
+    graph.vwgt[b] = idx_t(w + 1);
+  }
+  return graph;
+}
+
+struct MetisResult {
+  int rc = METIS_OK;
+  std::vector<int> part;
+};
+
+MetisResult run_metis(BlockGraph& graph, int nparts, bool contiguous) {
+  idx_t options[METIS_NOPTIONS];
+  const int rc_default = METIS_SetDefaultOptions(options);
+  if (rc_default != METIS_OK)
+    throw core::RuntimeFault(str("METIS_SetDefaultOptions returned ", metis_meaning(rc_default)));
+  options[METIS_OPTION_NUMBERING] = 0;
+  options[METIS_OPTION_SEED] = kMetisSeed;
+  options[METIS_OPTION_UFACTOR] = kMetisUfactor;
+  options[METIS_OPTION_CONTIG] = contiguous ? 1 : 0;
+
+  idx_t nvtxs = idx_t(graph.vwgt.size()), ncon = 1, parts = nparts, objval = 0;
+  std::vector<idx_t> part(graph.vwgt.size(), 0);
+  MetisResult result;
+  result.rc = METIS_PartGraphKway(&nvtxs, &ncon, graph.xadj.data(), graph.adjncy.data(),
+                                  graph.vwgt.data(), nullptr, nullptr, &parts, nullptr, nullptr,
+                                  options, &objval, part.data());
+  if (result.rc != METIS_OK) return result;
+  for (const idx_t p : part) DEM_CHECK(p >= 0 && p < nparts, "METIS returned part ", p);
+  result.part.assign(part.begin(), part.end());
+  return result;
+}
+
+// METIS may leave a part empty when there are few blocks per part. Each empty part takes one
+// block of the largest part: the one with the fewest neighbours in its own part (its periphery,
+// so the donor most likely stays connected), the lowest index on ties.
+void fill_empty_parts(const BlockGrid& grid, int nparts, std::vector<int>& owner) {
+  std::vector<int> blocks(nparts, 0);
+  for (const int p : owner) ++blocks[p];
+  for (int empty = 0; empty < nparts; ++empty) {
+    if (blocks[empty] > 0) continue;
+    const int donor = int(std::max_element(blocks.begin(), blocks.end()) - blocks.begin());
+    DEM_CHECK(blocks[donor] >= 2, "no part can give a block to part ", empty);
+    int best = -1, best_links = 27;
+    for (int b = 0; b < int(owner.size()); ++b) {
+      if (owner[b] != donor) continue;
+      int links = 0;
+      grid.for_each_neighbour(b, [&](int other) { links += owner[other] == donor; });
+      if (links < best_links) {
+        best = b;
+        best_links = links;
+      }
+    }
+    owner[best] = empty;
+    --blocks[donor];
+    ++blocks[empty];
+  }
+}
+
+// Whether every part is one connected set of blocks in the 26-neighbourhood.
+bool parts_are_connected(const BlockGrid& grid, int nparts, const std::vector<int>& owner) {
+  std::vector<char> seen(owner.size(), 0), part_done(nparts, 0);
+  std::vector<int> stack;
+  for (int start = 0; start < int(owner.size()); ++start) {
+    if (seen[start]) continue;
+    const int part = owner[start];
+    if (part_done[part]) return false;  // a second piece of a part already visited
+    part_done[part] = 1;
+    stack.assign(1, start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      grid.for_each_neighbour(b, [&](int other) {
+        if (owner[other] == part && !seen[other]) {
+          seen[other] = 1;
+          stack.push_back(other);
+        }
+      });
+    }
+  }
+  return true;
+}
+
+// Rank 0's share of partition(): contiguous parts, or plain k-way parts when METIS fails at
+// contiguous ones; then no part left empty. The method says whether the parts are connected.
+std::vector<int> partition_on_root(const BlockGrid& grid, std::span<const std::int64_t> weights,
+                                   int nparts, BlockPartition::Method& method) {
+  BlockGraph graph = block_graph(grid, weights);
+  MetisResult result = run_metis(graph, nparts, true);
+  if (result.rc != METIS_OK) {
+    const int rc_contiguous = result.rc;
+    result = run_metis(graph, nparts, false);
+    if (result.rc != METIS_OK)
+      throw core::RuntimeFault(str("METIS_PartGraphKway of ", grid.count(), " blocks into ", nparts,
+                                   " parts returned ", metis_meaning(result.rc),
+                                   " (with contiguous parts: ", metis_meaning(rc_contiguous), ")"));
+  }
+  fill_empty_parts(grid, nparts, result.part);
+  method = parts_are_connected(grid, nparts, result.part) ? BlockPartition::Method::metis_contiguous
+                                                          : BlockPartition::Method::metis;
+  return std::move(result.part);
+}
+
+}  // namespace
+
+int BlockGrid::block_of(const Vec3& x) const {
+  std::array<int, 3> c{};
+  for (int d = 0; d < 3; ++d) {
+    const double t = (x[d] - lo[d]) / block_size[d];
+    if (!(t >= 0.0))
+      c[d] = 0;  // below the box, or NaN
+    else if (t >= dims[d])
+      c[d] = dims[d] - 1;
+    else
+      c[d] = std::min(static_cast<int>(t), dims[d] - 1);
+  }
+  return index(c[0], c[1], c[2]);
+}
+
+Vec3 BlockGrid::centre(int block) const {
+  const auto c = cell(block);
+  return lo + Vec3((c[0] + 0.5) * block_size[0], (c[1] + 0.5) * block_size[1],
+                   (c[2] + 0.5) * block_size[2]);
+}
+
+BlockGrid make_block_grid(const BlockGridRequest& request) {
+  const Vec3 extent = request.hi - request.lo;
+  for (int d = 0; d < 3; ++d)
+    if (!std::isfinite(request.lo[d]) || !std::isfinite(request.hi[d]) || !(extent[d] > 0.0))
+      throw InputError(str("block grid: the box must have hi > lo on every axis, axis ", d,
+                           " has lo = ", request.lo[d], ", hi = ", request.hi[d]));
+  if (!(request.min_block_edge > 0.0) || !std::isfinite(request.min_block_edge))
+    throw InputError(
+        str("block grid: minimum block edge must be > 0, got ", request.min_block_edge));
+  if (request.nranks < 1 || request.blocks_per_rank < 1 || request.max_blocks < 1 ||
+      request.max_blocks > kMaxBlocks)
+    throw InputError(str("block grid: need nranks >= 1 (", request.nranks,
+                         "), blocks_per_rank >= 1 (", request.blocks_per_rank,
+                         ") and 1 <= max_blocks <= ", kMaxBlocks, " (", request.max_blocks, ")"));
+
+  const double cap = request.max_blocks;
+  const double target = std::min(double(request.blocks_per_rank) * request.nranks, cap);
+  // count_for(h) falls as the edge h grows: the finest grid is at the minimum edge, the coarsest
+  // (one block) at the largest extent. Bisect for the largest edge that still reaches target.
+  double h = request.min_block_edge;
+  if (count_for(extent, h) > target) {
+    double fine = h, coarse = std::max(h, extent.maxCoeff());
+    if (count_for(extent, coarse) >= target) {
+      fine = coarse;
+    } else {
+      for (int iteration = 0; iteration < 200 && coarse - fine > 1e-15 * coarse; ++iteration) {
+        const double mid = 0.5 * (fine + coarse);
+        (count_for(extent, mid) >= target ? fine : coarse) = mid;
+      }
+    }
+    h = count_for(extent, fine) <= cap ? fine : coarse;
+  }
+  const auto n = dims_for(extent, h);
+  BlockGrid grid;
+  grid.lo = request.lo;
+  for (int d = 0; d < 3; ++d) {
+    grid.dims[d] = static_cast<int>(n[d]);
+    grid.block_size[d] = extent[d] / n[d];
+  }
+  return grid;
+}
+
+BlockPartition BlockPartition::partition(MPI_Comm comm, const BlockGrid& grid,
+                                         std::span<const std::int64_t> local_weights) {
+  int rank = 0, size = 1;
+  check_mpi(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
+  check_mpi(MPI_Comm_size(comm, &size), "MPI_Comm_size");
+  check_grid(grid);
+  const int nblocks = grid.count();
+  if (size > nblocks) throw too_many_ranks(size, nblocks, "");
+
+  // One rank's wrong weights would leave the others in the Allreduce: agree first.
+  bool bad = local_weights.size() != std::size_t(nblocks);
+  for (const std::int64_t w : local_weights) bad = bad || w < 0 || w > kMaxLocalWeight;
+  int bad_local = bad ? 1 : 0, bad_any = 0;
+  check_mpi(MPI_Allreduce(&bad_local, &bad_any, 1, MPI_INT, MPI_MAX, comm),
+            "MPI_Allreduce(partition weights check)");
+  if (bad_any != 0)
+    throw core::InvariantError(str("BlockPartition::partition: every rank must give ", nblocks,
+                                   " weights in [0, ", kMaxLocalWeight, "]; rank ", rank,
+                                   bad ? " did not" : " did, another rank did not"));
+  if (size == 1)
+    return BlockPartition(grid, 1, std::vector<int>(nblocks, 0), Method::single_rank, 0);
+
+  std::vector<std::int64_t> weights(nblocks);
+  check_mpi(
+      MPI_Allreduce(local_weights.data(), weights.data(), nblocks, MPI_INT64_T, MPI_SUM, comm),
+      "MPI_Allreduce(partition weights)");
+
+  // Rank 0 partitions; a failure there is broadcast so that every rank throws it.
+  std::vector<int> owner(nblocks, 0);
+  Method method = Method::metis_contiguous;
+  std::string failure;
+  double seconds = 0.0;
+  if (rank == 0) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      owner = partition_on_root(grid, weights, size, method);
+    } catch (const std::exception& error) {
+      failure = error.what();
+      if (failure.empty()) failure = "METIS partition failed";
+    }
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  std::int64_t header[3] = {std::int64_t(failure.size()), std::int64_t(method),
+                            std::bit_cast<std::int64_t>(seconds)};
+  check_mpi(MPI_Bcast(header, 3, MPI_INT64_T, 0, comm), "MPI_Bcast(partition header)");
+  if (header[0] > 0) {
+    failure.resize(std::size_t(header[0]));
+    check_mpi(MPI_Bcast(failure.data(), int(header[0]), MPI_CHAR, 0, comm),
+              "MPI_Bcast(partition failure)");
+    throw core::RuntimeFault(str("rank 0: ", failure));
+  }
+  check_mpi(MPI_Bcast(owner.data(), nblocks, MPI_INT, 0, comm), "MPI_Bcast(block owners)");
+  return BlockPartition(grid, size, std::move(owner), Method(header[1]),
+                        std::bit_cast<double>(header[2]));
+}
+
+BlockPartition BlockPartition::slabs(int nranks, const BlockGrid& grid, int axis) {
+  check_grid(grid);
+  DEM_CHECK(axis >= 0 && axis < 3, "slab axis ", axis);
+  DEM_CHECK(nranks >= 1, "slab ranks ", nranks);
+  const int layers = grid.dims[axis];
+  if (nranks > layers) throw too_many_ranks(nranks, layers, str(" along axis ", axis).c_str());
+  std::vector<int> owner(grid.count());
+  for (int b = 0; b < grid.count(); ++b)
+    owner[b] = static_cast<int>(std::int64_t(grid.cell(b)[axis]) * nranks / layers);
+  return BlockPartition(grid, nranks, std::move(owner), Method::slabs, 0.0);
+}
+
+std::vector<int> BlockPartition::blocks_of(int rank) const {
+  std::vector<int> blocks;
+  for (int b = 0; b < int(owner_.size()); ++b)
+    if (owner_[b] == rank) blocks.push_back(b);
+  return blocks;
+}
+
+std::vector<int> BlockPartition::neighbour_ranks(int rank) const {
+  std::vector<char> adjacent(nranks_, 0);
+  for (int b = 0; b < int(owner_.size()); ++b) {
+    if (owner_[b] != rank) continue;
+    grid_.for_each_neighbour(b, [&](int other) {
+      if (owner_[other] != rank) adjacent[owner_[other]] = 1;
+    });
+  }
+  std::vector<int> ranks;
+  for (int r = 0; r < nranks_; ++r)
+    if (adjacent[r] != 0) ranks.push_back(r);
+  return ranks;
+}
+
+double BlockPartition::imbalance(std::span<const std::int64_t> global_weights) const {
+  DEM_CHECK(global_weights.size() == owner_.size(), "imbalance: ", global_weights.size(),
+            " weights for ", owner_.size(), " blocks");
+  std::vector<std::int64_t> per_rank(nranks_, 0);
+  std::int64_t total = 0;
+  for (std::size_t b = 0; b < owner_.size(); ++b) {
+    per_rank[owner_[b]] += global_weights[b];
+    total += global_weights[b];
+  }
+  if (total == 0) return 1.0;
+  const std::int64_t heaviest = *std::max_element(per_rank.begin(), per_rank.end());
+  return double(heaviest) * nranks_ / double(total);
+}
+
+}  // namespace dem::par

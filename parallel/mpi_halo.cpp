@@ -1,0 +1,264 @@
+#include "parallel/mpi_halo.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <type_traits>
+
+#include "parallel/mpi_check.hpp"
+
+namespace dem::par {
+
+using core::Vec3;
+
+namespace {
+
+// Everything a body carries from rank to rank (POD, sent as bytes).
+struct BodyRecord {
+  core::Gid gid;
+  double x[3], q[4], v[3], w[3], inertia[3], x_rebuild[3];
+  double mass, scale;
+  std::int32_t tmpl, material;
+  std::uint8_t dof;
+};
+static_assert(std::is_trivially_copyable_v<BodyRecord>);
+
+// The part of a ghost refreshed every step.
+struct GhostState {
+  double x[3], q[4], v[3], w[3];
+};
+
+BodyRecord pack(const core::BodyStore& b, std::size_t i) {
+  BodyRecord r{};
+  r.gid = b.gid[i];
+  for (int c = 0; c < 3; ++c) {
+    r.x[c] = b.x[i][c];
+    r.v[c] = b.v[i][c];
+    r.w[c] = b.w[i][c];
+    r.inertia[c] = b.inertia[i][c];
+    r.x_rebuild[c] = b.x_rebuild[i][c];
+  }
+  r.q[0] = b.q[i].w(), r.q[1] = b.q[i].x(), r.q[2] = b.q[i].y(), r.q[3] = b.q[i].z();
+  r.mass = b.mass[i];
+  r.scale = b.scale[i];
+  r.tmpl = b.tmpl[i];
+  r.material = b.material[i];
+  r.dof = b.dof[i];
+  return r;
+}
+
+void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
+  b.gid[i] = r.gid;
+  b.x[i] = Vec3(r.x[0], r.x[1], r.x[2]);
+  b.v[i] = Vec3(r.v[0], r.v[1], r.v[2]);
+  b.w[i] = Vec3(r.w[0], r.w[1], r.w[2]);
+  b.inertia[i] = Vec3(r.inertia[0], r.inertia[1], r.inertia[2]);
+  b.x_rebuild[i] = Vec3(r.x_rebuild[0], r.x_rebuild[1], r.x_rebuild[2]);
+  b.q[i] = core::Quat(r.q[0], r.q[1], r.q[2], r.q[3]);
+  b.f[i] = Vec3::Zero();
+  b.t[i] = Vec3::Zero();
+  b.mass[i] = r.mass;
+  b.scale[i] = r.scale;
+  b.tmpl[i] = r.tmpl;
+  b.material[i] = r.material;
+  b.dof[i] = r.dof;
+}
+
+// Sends per-rank vectors of T to every rank; returns what arrived, in rank order.
+template <typename T>
+std::vector<T> exchange(MPI_Comm comm, const std::vector<std::vector<T>>& out,
+                        std::vector<int>* arrived_counts, std::int64_t* bytes,
+                        std::int64_t* messages) {
+  const int size = static_cast<int>(out.size());
+  std::vector<int> send_counts(size), recv_counts(size), send_displs(size), recv_displs(size);
+  for (int r = 0; r < size; ++r) send_counts[r] = static_cast<int>(out[r].size() * sizeof(T));
+  check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm),
+            "MPI_Alltoall(counts)");
+  std::vector<char> send_buf, recv_buf;
+  int total_send = 0, total_recv = 0;
+  for (int r = 0; r < size; ++r) {
+    send_displs[r] = total_send;
+    recv_displs[r] = total_recv;
+    total_send += send_counts[r];
+    total_recv += recv_counts[r];
+    if (send_counts[r] > 0) ++*messages;
+  }
+  *bytes += total_send;
+  send_buf.resize(total_send);
+  recv_buf.resize(total_recv);
+  for (int r = 0; r < size; ++r)
+    if (!out[r].empty())
+      std::memcpy(send_buf.data() + send_displs[r], static_cast<const void*>(out[r].data()),
+                  send_counts[r]);
+  check_mpi(MPI_Alltoallv(send_buf.data(), send_counts.data(), send_displs.data(), MPI_BYTE,
+                          recv_buf.data(), recv_counts.data(), recv_displs.data(), MPI_BYTE, comm),
+            "MPI_Alltoallv");
+  std::vector<T> in(total_recv / sizeof(T));
+  // The records are plain data (doubles, integers, Eigen fixed-size vectors of doubles).
+  if (total_recv > 0) std::memcpy(static_cast<void*>(in.data()), recv_buf.data(), total_recv);
+  if (arrived_counts) {
+    arrived_counts->resize(size);
+    for (int r = 0; r < size; ++r) (*arrived_counts)[r] = recv_counts[r] / static_cast<int>(sizeof(T));
+  }
+  return in;
+}
+
+double distance_to_block(const BlockGrid& g, int block, const Vec3& x) {
+  const auto c = g.cell(block);
+  double d2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = g.lo[k] + c[k] * g.block_size[k];
+    const double hi = lo + g.block_size[k];
+    // The grid's outer blocks extend to infinity (positions outside are clamped into them).
+    const bool open_lo = c[k] == 0, open_hi = c[k] == g.dims[k] - 1;
+    double e = 0.0;
+    if (x[k] < lo && !open_lo) e = lo - x[k];
+    if (x[k] > hi && !open_hi) e = x[k] - hi;
+    d2 += e * e;
+  }
+  return std::sqrt(d2);
+}
+
+}  // namespace
+
+MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach)
+    : partition_(std::move(partition)), reach_(reach) {
+  check_mpi(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
+  check_mpi(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+  check_mpi(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+  const Vec3 bs = partition_.grid().block_size;
+  DEM_CHECK(bs.minCoeff() >= reach_, "blocks must be at least one interaction reach wide");
+}
+
+MpiHalo::~MpiHalo() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized && comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
+}
+
+void MpiHalo::migrate(core::State& s) {
+  core::BodyStore& bd = s.bodies;
+  bd.resize(bd.n_owned);  // ghosts are rebuilt by exchange_ghosts
+  std::vector<std::vector<BodyRecord>> out(size_);
+  std::vector<core::Gid> leaving;
+  std::vector<std::size_t> keep;
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    const int dest = partition_.rank_of(bd.x[b]);
+    if (dest == rank_) {
+      keep.push_back(b);
+    } else if (!first_migration_) {
+      out[dest].push_back(pack(bd, b));
+      leaving.push_back(bd.gid[b]);
+    }
+  }
+  // Histories of the contacts of leaving bodies go with them (to the body's new owner).
+  std::vector<std::vector<core::KeyedHistory>> hist_out(size_);
+  std::vector<std::vector<core::KeyedWallHistory>> wall_out(size_);
+  if (!leaving.empty()) {
+    std::vector<std::pair<core::Gid, int>> dest_of;
+    for (int r = 0; r < size_; ++r)
+      for (const BodyRecord& rec : out[r]) dest_of.push_back({rec.gid, r});
+    std::sort(dest_of.begin(), dest_of.end());
+    auto find = [&](core::Gid g) {
+      const auto it = std::lower_bound(dest_of.begin(), dest_of.end(), std::pair{g, -1});
+      return it != dest_of.end() && it->first == g ? it->second : -1;
+    };
+    for (const core::KeyedHistory& h : s.carried_histories) {
+      const int r1 = find(h.key1 >> 16), r2 = find(h.key2 >> 16);
+      if (r1 >= 0) hist_out[r1].push_back(h);
+      if (r2 >= 0 && r2 != r1) hist_out[r2].push_back(h);
+    }
+    for (const core::KeyedWallHistory& h : s.carried_wall_histories)
+      if (const int r = find(h.pebble_key >> 16); r >= 0) wall_out[r].push_back(h);
+  }
+  first_migration_ = false;
+  const std::vector<BodyRecord> in = exchange(comm_, out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto hist_in = exchange(comm_, hist_out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto wall_in = exchange(comm_, wall_out, nullptr, &bytes_sent_, &messages_sent_);
+  std::vector<std::size_t> order = keep;
+  bd.permute(order);  // keeps the staying bodies, in their order
+  const std::size_t n_keep = bd.size();
+  bd.resize(n_keep + in.size());
+  for (std::size_t k = 0; k < in.size(); ++k) unpack(bd, n_keep + k, in[k]);
+  bd.n_owned = bd.size();
+  s.carried_histories.insert(s.carried_histories.end(), hist_in.begin(), hist_in.end());
+  s.carried_wall_histories.insert(s.carried_wall_histories.end(), wall_in.begin(), wall_in.end());
+}
+
+void MpiHalo::exchange_ghosts(core::State& s) {
+  core::BodyStore& bd = s.bodies;
+  const BlockGrid& grid = partition_.grid();
+  export_lists_.assign(size_, {});
+  std::vector<std::vector<BodyRecord>> out(size_);
+  std::vector<int> seen(size_, -1);
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    const int home = grid.block_of(bd.x[b]);
+    auto consider = [&](int block) {
+      const int r = partition_.owner()[block];
+      if (r == rank_ || seen[r] == static_cast<int>(b)) return;
+      if (distance_to_block(grid, block, bd.x[b]) >= reach_) return;
+      seen[r] = static_cast<int>(b);
+      export_lists_[r].push_back(static_cast<int>(b));
+      out[r].push_back(pack(bd, b));
+    };
+    consider(home);
+    grid.for_each_neighbour(home, consider);
+  }
+  const std::vector<BodyRecord> in = exchange(comm_, out, &import_counts_, &bytes_sent_, &messages_sent_);
+  const std::size_t n_owned = bd.n_owned;
+  bd.resize(n_owned + in.size());
+  for (std::size_t k = 0; k < in.size(); ++k) unpack(bd, n_owned + k, in[k]);
+  bd.n_owned = n_owned;
+}
+
+void MpiHalo::update_ghosts(core::State& s) {
+  core::BodyStore& bd = s.bodies;
+  std::vector<std::vector<GhostState>> out(size_);
+  for (int r = 0; r < size_; ++r) {
+    out[r].reserve(export_lists_[r].size());
+    for (const int b : export_lists_[r]) {
+      GhostState g;
+      for (int c = 0; c < 3; ++c) g.x[c] = bd.x[b][c], g.v[c] = bd.v[b][c], g.w[c] = bd.w[b][c];
+      g.q[0] = bd.q[b].w(), g.q[1] = bd.q[b].x(), g.q[2] = bd.q[b].y(), g.q[3] = bd.q[b].z();
+      out[r].push_back(g);
+    }
+  }
+  const std::vector<GhostState> in = exchange(comm_, out, nullptr, &bytes_sent_, &messages_sent_);
+  DEM_CHECK(in.size() == bd.n_ghost(), "ghost update of ", in.size(), " bodies for ",
+            bd.n_ghost(), " ghosts");
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const std::size_t i = bd.n_owned + k;
+    const GhostState& g = in[k];
+    bd.x[i] = Vec3(g.x[0], g.x[1], g.x[2]);
+    bd.v[i] = Vec3(g.v[0], g.v[1], g.v[2]);
+    bd.w[i] = Vec3(g.w[0], g.w[1], g.w[2]);
+    bd.q[i] = core::Quat(g.q[0], g.q[1], g.q[2], g.q[3]);
+  }
+}
+
+double interaction_reach(const core::State& s, core::Collectives& col) {
+  double r_max = 0.0;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    r_max = std::max(r_max, s.bodies.scale[b] * s.templates[s.bodies.tmpl[b]].bounding_radius);
+  return 2.0 * col.max(r_max) + s.skin;
+}
+
+BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double reach) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(1.0);
+  if (s.bodies.size() > 0) {
+    lo = hi = s.bodies.x[0];
+    for (const Vec3& x : s.bodies.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  }
+  const Vec3 margin = Vec3::Constant(reach);
+  BlockGridRequest request{lo - margin, hi + margin, reach, size};
+  const BlockGrid grid = make_block_grid(request);
+  std::vector<std::int64_t> weights(grid.count(), 0);
+  if (rank == 0)  // every rank holds all bodies: count them once
+    for (std::size_t b = 0; b < s.bodies.size(); ++b)
+      weights[grid.block_of(s.bodies.x[b])] += s.templates[s.bodies.tmpl[b]].size();
+  return BlockPartition::partition(comm, grid, weights);
+}
+
+}  // namespace dem::par

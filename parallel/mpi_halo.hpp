@@ -1,0 +1,57 @@
+// Halo over MPI for a spatial decomposition into blocks (DESIGN.md "Parallel decomposition"):
+// a rank owns the bodies whose centre lies in its blocks.
+//   migrate():         bodies whose centre left the rank's blocks go to the new owner, with the
+//                      histories of their contacts (whoever sends a body deletes it); the first
+//                      call, when every rank holds the whole generated set, keeps only the owned.
+//   exchange_ghosts(): a body within `reach` of a block of another rank is sent there as a ghost
+//                      (new send lists); ghosts are appended after the owned bodies.
+//   update_ghosts():   forward update of ghost pose and velocities along the same send lists.
+// Terms as Cabana's Halo: "export" = owned bodies sent, "import" = ghosts received. Messages use
+// a duplicated communicator. Counts go first (MPI_Alltoall), then the data (MPI_Alltoallv).
+#pragma once
+#include <mpi.h>
+
+#include <vector>
+
+#include "core/interfaces.hpp"
+#include "core/state.hpp"
+#include "parallel/block_partition.hpp"
+
+namespace dem::par {
+
+class MpiHalo final : public core::Halo {
+ public:
+  // reach: the largest centre distance at which two bodies can interact before the next rebuild
+  // (2 x largest bounding radius + skin).
+  MpiHalo(MPI_Comm comm, BlockPartition partition, double reach);
+  ~MpiHalo() override;
+  MpiHalo(const MpiHalo&) = delete;
+  MpiHalo& operator=(const MpiHalo&) = delete;
+
+  void migrate(core::State& state) override;
+  void exchange_ghosts(core::State& state) override;
+  void update_ghosts(core::State& state) override;
+
+  const BlockPartition& partition() const { return partition_; }
+  std::int64_t bytes_sent() const { return bytes_sent_; }
+  std::int64_t messages_sent() const { return messages_sent_; }
+
+ private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0, size_ = 1;
+  BlockPartition partition_;
+  double reach_;
+  bool first_migration_ = true;
+  std::vector<std::vector<int>> export_lists_;  // per rank: owned body indices sent as ghosts
+  std::vector<int> import_counts_;              // per rank: ghosts received
+  std::int64_t bytes_sent_ = 0, messages_sent_ = 0;
+};
+
+// The block grid and METIS partition for a state whose bodies every rank holds (just generated):
+// the box is the bodies' bounding box grown by a margin, blocks at least `reach` wide, vertex
+// weights the pebbles per block.
+BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach);
+// 2 x largest body bounding radius + skin, the same on every rank.
+double interaction_reach(const core::State& state, core::Collectives& collectives);
+
+}  // namespace dem::par

@@ -1,0 +1,254 @@
+// MPI test of par::BlockPartition on 1, 2 or 3 ranks (mpirun -np N): METIS partitions of block
+// grids give every block a valid owner, the same owners on every rank and on every call,
+// balanced work and contiguous parts; a slab split of the same work is badly balanced; too many
+// ranks for the blocks is a clear error on every rank. Failures are reduced over the ranks so
+// every rank exits with the same code.
+#define CATCH_CONFIG_RUNNER
+#include <catch2/catch.hpp>
+#include <deque>
+#include <numeric>
+
+#include "core/errors.hpp"
+#include "parallel/block_partition.hpp"
+
+namespace {
+
+using dem::core::str;
+using dem::par::BlockGrid;
+using dem::par::BlockPartition;
+using dem::par::Vec3;
+
+int world_rank() {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+
+int world_size() {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+BlockGrid unit_grid(int nx, int ny, int nz) {
+  BlockGrid grid;
+  grid.lo = Vec3(-1.0, 0.0, 2.0);
+  grid.block_size = Vec3(0.5, 0.25, 1.0);
+  grid.dims = {nx, ny, nz};
+  return grid;
+}
+
+// Collective: whether every rank holds the same vector (elementwise min == max over ranks).
+bool same_on_every_rank(const std::vector<int>& values) {
+  int count = static_cast<int>(values.size()), low_count = 0, high_count = 0;
+  MPI_Allreduce(&count, &low_count, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&count, &high_count, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (low_count != high_count) return false;
+  std::vector<int> low(values.size()), high(values.size());
+  MPI_Allreduce(values.data(), low.data(), count, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(values.data(), high.data(), count, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return low == values && high == values;
+}
+
+// This rank's share of the global work per block: each block's work split as evenly as integers
+// allow, starting at a rank that depends on the block (so the sum over ranks is the global work).
+std::vector<std::int64_t> local_share(const std::vector<std::int64_t>& global) {
+  const int rank = world_rank(), size = world_size();
+  std::vector<std::int64_t> mine(global.size());
+  for (std::size_t b = 0; b < global.size(); ++b) {
+    const int turn = static_cast<int>((rank + b) % size);
+    mine[b] = global[b] / size + (turn < global[b] % size ? 1 : 0);
+  }
+  return mine;
+}
+
+// Whether the blocks of `rank` form one connected set in the 26-neighbourhood (BFS).
+bool part_is_connected(const BlockPartition& partition, int rank) {
+  const std::vector<int> blocks = partition.blocks_of(rank);
+  if (blocks.empty()) return false;
+  std::vector<char> seen(partition.owner().size(), 0);
+  std::deque<int> queue = {blocks.front()};
+  seen[blocks.front()] = 1;
+  std::size_t reached = 0;
+  while (!queue.empty()) {
+    const int b = queue.front();
+    queue.pop_front();
+    ++reached;
+    partition.grid().for_each_neighbour(b, [&](int other) {
+      if (partition.owner()[other] == rank && !seen[other]) {
+        seen[other] = 1;
+        queue.push_back(other);
+      }
+    });
+  }
+  return reached == blocks.size();
+}
+
+// Checks that hold for any partition of `grid` over the world's ranks.
+void check_valid_partition(const BlockPartition& partition, const BlockGrid& grid) {
+  const int size = world_size();
+  CHECK(same_on_every_rank(partition.owner()));  // the only collective here: first
+  CHECK(partition.owner().size() == std::size_t(grid.count()));
+  if (partition.owner().size() != std::size_t(grid.count())) return;
+  CHECK(partition.nranks() == size);
+  for (const int rank : partition.owner()) CHECK((rank >= 0 && rank < size));
+  for (int r = 0; r < size; ++r) {
+    INFO("rank " << r);
+    CHECK_FALSE(partition.blocks_of(r).empty());
+    if (partition.method() == BlockPartition::Method::metis_contiguous)
+      CHECK(part_is_connected(partition, r));
+    const std::vector<int> neighbours = partition.neighbour_ranks(r);
+    CHECK(std::find(neighbours.begin(), neighbours.end(), r) == neighbours.end());
+    if (size > 1) CHECK_FALSE(neighbours.empty());
+    for (const int s : neighbours) {
+      const std::vector<int> back = partition.neighbour_ranks(s);
+      CHECK(std::find(back.begin(), back.end(), r) != back.end());
+    }
+  }
+  for (int b = 0; b < grid.count(); b += 7)
+    CHECK(partition.rank_of(grid.centre(b)) == partition.owner()[b]);
+  if (size == 1 && partition.method() != BlockPartition::Method::slabs)
+    CHECK(partition.method() == BlockPartition::Method::single_rank);
+}
+
+}  // namespace
+
+TEST_CASE("block grids have about 100 blocks per rank and edges of at least the minimum",
+          "[mpi][partition]") {
+  for (const int nranks : {1, 2, 3, 64}) {
+    for (const Vec3& hi : {Vec3(1.0, 1.0, 1.0), Vec3(0.2, 0.3, 2.5), Vec3(4.0, 0.05, 1.0)}) {
+      INFO("nranks " << nranks << ", box " << hi.transpose());
+      const BlockGrid grid = dem::par::make_block_grid({Vec3::Zero(), hi, 0.004, nranks});
+      CHECK(grid.count() >= 50 * nranks);
+      CHECK(grid.count() <= 400 * nranks);
+      for (int d = 0; d < 3; ++d) {
+        CHECK(grid.block_size[d] >= 0.004);
+        CHECK(grid.block_size[d] * grid.dims[d] == Approx(hi[d]).epsilon(1e-12));
+      }
+    }
+  }
+  // The minimum edge allows only 3 x 3 x 3 blocks; the cap limits a large rank count.
+  const BlockGrid coarse = dem::par::make_block_grid({Vec3::Zero(), Vec3::Ones(), 0.3, 3});
+  CHECK(coarse.dims == std::array<int, 3>{3, 3, 3});
+  const BlockGrid capped =
+      dem::par::make_block_grid({Vec3::Zero(), Vec3::Ones(), 1e-4, 1000, 100, 5000});
+  CHECK(capped.count() <= 5000);
+  CHECK(capped.count() >= 1000);
+  CHECK_THROWS_AS(dem::par::make_block_grid({Vec3::Zero(), Vec3(1, 0, 1), 0.1, 1}),
+                  dem::core::InputError);
+  CHECK_THROWS_AS(dem::par::make_block_grid({Vec3::Zero(), Vec3::Ones(), 0.0, 1}),
+                  dem::core::InputError);
+}
+
+TEST_CASE("block_of clamps positions outside the box to the nearest boundary block",
+          "[mpi][partition]") {
+  const BlockGrid grid = unit_grid(4, 3, 2);
+  for (int b = 0; b < grid.count(); ++b) CHECK(grid.block_of(grid.centre(b)) == b);
+  CHECK(grid.block_of(Vec3(-100.0, -100.0, -100.0)) == 0);
+  CHECK(grid.block_of(Vec3(100.0, 100.0, 100.0)) == grid.count() - 1);
+  CHECK(grid.block_of(Vec3(1.0, 0.75, 4.0)) == grid.count() - 1);  // the upper corner itself
+  CHECK(grid.block_of(Vec3(std::nan(""), 0.3, 2.5)) == grid.index(0, 1, 0));
+}
+
+TEST_CASE("a uniform 8x8x8 grid gets balanced, contiguous parts, the same on every rank and call",
+          "[mpi][partition]") {
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const BlockGrid grid = unit_grid(8, 8, 8);
+    const std::vector<std::int64_t> work(grid.count(), 10);
+    const BlockPartition first = BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
+    check_valid_partition(first, grid);
+    INFO("method " << int(first.method()));
+    CHECK(first.imbalance(work) < 1.1);
+    if (world_size() > 1) CHECK(first.method() == BlockPartition::Method::metis_contiguous);
+
+    // Called again, or with the same global work held differently by the ranks: the same owners.
+    const BlockPartition again = BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
+    CHECK(again == first);
+    std::vector<std::int64_t> all_on_last(grid.count(), 0);
+    if (world_rank() == world_size() - 1) all_on_last = work;
+    CHECK(BlockPartition::partition(MPI_COMM_WORLD, grid, all_on_last) == first);
+  }
+}
+
+TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by z slabs",
+          "[mpi][partition]") {
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const BlockGrid grid = unit_grid(8, 8, 16);
+    std::vector<std::int64_t> work(grid.count(), 0);
+    for (int b = 0; b < grid.count(); ++b)
+      if (grid.cell(b)[2] < grid.dims[2] / 4) work[b] = 200 + (b * 37) % 101;  // settled pebbles
+    const BlockPartition metis = BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
+    check_valid_partition(metis, grid);
+    CHECK(metis.imbalance(work) < 1.2);
+
+    const BlockPartition slabs = BlockPartition::slabs(world_size(), grid, 2);
+    check_valid_partition(slabs, grid);
+    CHECK(slabs.method() == BlockPartition::Method::slabs);
+    CHECK(part_is_connected(slabs, world_rank()));
+    if (world_size() > 1) CHECK(slabs.imbalance(work) > 1.9);  // the lowest slab holds it all
+  }
+}
+
+TEST_CASE("more ranks than blocks is a clear error on every rank", "[mpi][partition]") {
+  const int size = world_size();
+  DYNAMIC_SECTION("on " << size << " ranks") {
+    if (size > 1) {
+      const BlockGrid tiny = unit_grid(size - 1, 1, 1);
+      const std::vector<std::int64_t> work(tiny.count(), 1);
+      const std::string expected = str(size, " ranks but only ", size - 1, " blocks");
+      CHECK_THROWS_WITH(BlockPartition::partition(MPI_COMM_WORLD, tiny, work),
+                        Catch::Contains(expected) && Catch::Contains("use fewer ranks"));
+      CHECK_THROWS_AS(BlockPartition::partition(MPI_COMM_WORLD, tiny, work), dem::core::InputError);
+    }
+    CHECK_THROWS_WITH(BlockPartition::slabs(size + 1, unit_grid(4, 4, size), 2),
+                      Catch::Contains(str(size + 1, " ranks but only ", size, " blocks")));
+    // As many ranks as blocks is fine, and the ranks are still in step after the errors.
+    const BlockGrid exact = unit_grid(size, 1, 1);
+    const BlockPartition partition =
+        BlockPartition::partition(MPI_COMM_WORLD, exact, std::vector<std::int64_t>(size, 0));
+    check_valid_partition(partition, exact);
+  }
+}
+
+TEST_CASE("wrong weights on one rank make every rank throw instead of hanging",
+          "[mpi][partition]") {
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const BlockGrid grid = unit_grid(4, 4, 4);
+    std::vector<std::int64_t> work(grid.count(), 1);
+    if (world_rank() == world_size() - 1) work.pop_back();
+    CHECK_THROWS_AS(BlockPartition::partition(MPI_COMM_WORLD, grid, work),
+                    dem::core::InvariantError);
+    std::vector<std::int64_t> negative(grid.count(), 1);
+    if (world_rank() == 0) negative[5] = -1;
+    CHECK_THROWS_AS(BlockPartition::partition(MPI_COMM_WORLD, grid, negative),
+                    dem::core::InvariantError);
+  }
+}
+
+TEST_CASE("a 40x40x40 grid partitions into valid contiguous parts", "[mpi][partition]") {
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const BlockGrid grid = unit_grid(40, 40, 40);
+    std::vector<std::int64_t> work(grid.count());
+    for (int b = 0; b < grid.count(); ++b) work[b] = 50 + (b * 7919) % 61;
+    const BlockPartition partition =
+        BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
+    INFO("METIS seconds on rank 0: " << partition.partition_seconds());
+    check_valid_partition(partition, grid);
+    CHECK(partition.imbalance(work) < 1.1);
+    CHECK(partition.partition_seconds() >= 0.0);
+    CHECK(BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work)) == partition);
+  }
+}
+
+int main(int argc, char** argv) {
+  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) return 1;
+  int failed = 0;
+  {
+    Catch::Session session;
+    failed = session.run(argc, argv);
+  }
+  int worst = 0;
+  MPI_Allreduce(&failed, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+}
