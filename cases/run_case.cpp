@@ -25,11 +25,13 @@ namespace {
 
 // One rank: no halo traffic at all. More: blocks partitioned by METIS, ghosts and migration.
 std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
-                                      const core::State& state) {
+                                      const core::State& state, const io::DecompositionConfig& d) {
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const double reach = par::interaction_reach(state, col);
+  const int slab_axis = d.method == "slabs" ? d.slab_axis : -1;
   try {
-    return std::make_unique<par::MpiHalo>(comm, par::initial_partition(comm, state, reach), reach);
+    return std::make_unique<par::MpiHalo>(
+        comm, par::initial_partition(comm, state, reach, slab_axis), reach);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const core::InvariantError*>(&e)) throw;
     throw InputError(str("cannot decompose the domain over ", col.size(), " ranks: ", e.what()));
@@ -49,7 +51,7 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
     throw InputError(str("--out ", o.out_dir, ": exists and is not a directory"));
   Prepared p{io::read_case_config(o.config_path, o.overrides), {}, nullptr};
   p.state = build_state(p.config);
-  p.halo = make_halo(comm, col, p.state);
+  p.halo = make_halo(comm, col, p.state, p.config.decomposition);
   core::rebuild(p.state, *p.halo, col);
   if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
     throw InputError(str(p.config.dt_where, ": key 'numerics.dt' = ", p.config.dt,
@@ -64,9 +66,10 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
 void check_case(const RunOptions& o, MPI_Comm comm) {
   par::MpiCollectives col(comm);
   Prepared p = prepare(o, comm, col);
+  const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   if (col.rank() == 0) {
     std::printf("%s: valid\n", o.config_path.c_str());
-    std::printf("%s\n", resolved_parameters(p.config, p.state).dump(2).c_str());
+    std::printf("%s\n", resolved_parameters(p.config, p.state, bodies).dump(2).c_str());
   }
 }
 
@@ -90,10 +93,11 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   std::unique_ptr<io::SnapshotWriter> snapshots;
   if (p.config.output.snapshots) snapshots = std::make_unique<io::SnapshotWriter>(comm, out);
   core::StageTimers timers;
+  const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{p.config, p.state, halo, col, timers, series, snapshots.get(), root && !o.quiet};
   if (run.verbose)
-    std::printf("case %s: %zu bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
-                p.config.name.c_str(), p.state.bodies.size(), p.state.walls.size(),
+    std::printf("case %s: %lld bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
+                p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
   write_snapshot(run);
   std::vector<StageResult> results;

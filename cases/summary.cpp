@@ -23,7 +23,7 @@ json measures_json(const core::Measures& m) {
 }
 }  // namespace
 
-json resolved_parameters(const io::CaseConfig& c, const core::State& s) {
+json resolved_parameters(const io::CaseConfig& c, const core::State& s, std::int64_t bodies) {
   json materials = json::array();
   for (const core::Material& m : c.materials)
     materials.push_back({{"name", m.name}, {"wall", m.is_wall}, {"density", m.density},
@@ -34,7 +34,7 @@ json resolved_parameters(const io::CaseConfig& c, const core::State& s) {
                          {"local_damping", m.local_damping}});
   return {{"case", c.name},
           {"config", c.file},
-          {"bodies", s.bodies.size()},
+          {"bodies", bodies},
           {"walls", s.walls.size()},
           {"dt_mode", c.dt_auto ? "auto" : "fixed"},
           {"dt", s.dt},
@@ -58,7 +58,7 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
   j["peak_rss_kb"] = peak_rss_kb;
   j["rebuilds"] = s.rebuilds;
   j["state_hash"] = core::state_hash(s, col);
-  j["parameters"] = resolved_parameters(c, s);
+  j["parameters"] = resolved_parameters(c, s, col.sum(static_cast<std::int64_t>(s.bodies.n_owned)));
   json st = json::array();
   std::int64_t timed_steps = 0;
   double timed_seconds = 0.0;
@@ -73,7 +73,8 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
   if (timed_steps > 0) {
     j["timed_steps"] = timed_steps;
     j["timed_seconds"] = timed_seconds;
-    j["bodies_steps_per_second"] = static_cast<double>(timed_steps) * s.bodies.size() / timed_seconds;
+    j["bodies_steps_per_second"] = static_cast<double>(timed_steps) *
+                                   j["parameters"]["bodies"].get<double>() / timed_seconds;
   }
   j["final"] = stages.empty() ? json(nullptr) : measures_json(stages.back().final);
   if (!stages.empty() && stages.back().final.bodies > 0) {  // the peers' benchmark figures

@@ -8,7 +8,9 @@
 
 namespace dem::cases {
 
-nlohmann::json resolved_parameters(const io::CaseConfig& config, const core::State& state);
+// bodies: the global number of bodies (owned, summed over ranks).
+nlohmann::json resolved_parameters(const io::CaseConfig& config, const core::State& state,
+                                   std::int64_t bodies);
 nlohmann::json make_summary(const io::CaseConfig& config, const core::State& state,
                             const std::vector<StageResult>& stages,
                             const core::StageTimers& timers, core::Collectives& collectives,

@@ -67,6 +67,11 @@ struct OutputConfig {
   bool snapshots = true;
 };
 
+struct DecompositionConfig {
+  std::string method = "metis";  // metis | slabs (a forced slab split, for equivalence tests)
+  int slab_axis = 2;             // 0 x, 1 y, 2 z
+};
+
 struct CaseConfig {
   std::string file;  // the config path as given
   std::string name;
@@ -84,6 +89,7 @@ struct CaseConfig {
   std::vector<BodyGroupConfig> bodies;
   std::vector<StageConfig> stages;
   OutputConfig output;
+  DecompositionConfig decomposition;
 };
 
 // Reads and validates a case file; overrides are "dotted.key=toml_value" from --set.

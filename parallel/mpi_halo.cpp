@@ -242,7 +242,8 @@ double interaction_reach(const core::State& s, core::Collectives& col) {
   return 2.0 * col.max(r_max) + s.skin;
 }
 
-BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double reach) {
+BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double reach,
+                                 int slab_axis) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -254,6 +255,7 @@ BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double rea
   const Vec3 margin = Vec3::Constant(reach);
   BlockGridRequest request{lo - margin, hi + margin, reach, size};
   const BlockGrid grid = make_block_grid(request);
+  if (slab_axis >= 0) return BlockPartition::slabs(size, grid, slab_axis);
   std::vector<std::int64_t> weights(grid.count(), 0);
   if (rank == 0)  // every rank holds all bodies: count them once
     for (std::size_t b = 0; b < s.bodies.size(); ++b)

@@ -50,7 +50,10 @@ class MpiHalo final : public core::Halo {
 // The block grid and METIS partition for a state whose bodies every rank holds (just generated):
 // the box is the bodies' bounding box grown by a margin, blocks at least `reach` wide, vertex
 // weights the pebbles per block.
-BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach);
+// slab_axis >= 0 forces a slab split along that axis instead of METIS (partition-independence
+// tests).
+BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach,
+                                 int slab_axis = -1);
 // 2 x largest body bounding radius + skin, the same on every rank.
 double interaction_reach(const core::State& state, core::Collectives& collectives);
 

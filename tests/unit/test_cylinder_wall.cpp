@@ -3,7 +3,6 @@
 // the inside under sideways gravity, and the wall's reaction, equal and opposite to the contact
 // force on the sphere (MODELS.md section 0: the normal points from the wall to the centre).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 
@@ -15,8 +14,8 @@ using dem::testing::Scenario;
 
 namespace {
 
-constexpr double kRadius = 0.005;    // sphere
-constexpr double kCylinder = 0.05;   // cylinder radius
+constexpr double kRadius = 0.005;   // sphere
+constexpr double kCylinder = 0.05;  // cylinder radius
 
 double sphere_mass() { return 2650.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(kRadius, 3); }
 
@@ -74,8 +73,7 @@ Vec3 place(const Vec3& o, const Vec3& a, const Vec3& e, double s, double rho) {
 
 }  // namespace
 
-TEST_CASE("sphere bouncing radially on a cylinder wall reverses its radial speed",
-          "[unit][wall]") {
+TEST_CASE("sphere bouncing radially on a cylinder wall reverses its radial speed", "[unit][wall]") {
   const Vec3 o(0.01, -0.02, 0.03), a = Vec3(1, 1, 1).normalized();
   const Vec3 e = Vec3(1, -1, 0).normalized();  // radial, perpendicular to a
   const double v_r = 0.3, v_axial = 0.1;
@@ -97,7 +95,7 @@ TEST_CASE("sphere bouncing radially on a cylinder wall reverses its radial speed
     CHECK(rec.worst_normal < 1e-12);
     CHECK(rec.worst_reaction < 1e-12);
     const Vec3 perp = perpendicular_part(rec.v_after, a);
-    CHECK((perp + v_r * towards).norm() < 1e-3 * v_r);  // radial velocity reversed
+    CHECK((perp + v_r * towards).norm() < 1e-3 * v_r);            // radial velocity reversed
     CHECK(rec.v_after.dot(a) == Approx(v_axial).epsilon(1e-12));  // frictionless: axial kept
   }
 }
@@ -106,9 +104,10 @@ TEST_CASE("sphere bouncing radially on a cylinder wall reverses its radial speed
 // frictionless force through the axis keeps the angular momentum about the axis, and an elastic
 // one the speed: together, at the contact radius, the radial speed is reversed and the azimuthal
 // one kept.
-TEST_CASE("frictionless oblique bounce inside a cylinder keeps the axial angular momentum and "
-          "the speed",
-          "[unit][wall]") {
+TEST_CASE(
+    "frictionless oblique bounce inside a cylinder keeps the axial angular momentum and "
+    "the speed",
+    "[unit][wall]") {
   const Vec3 o(0.01, -0.02, 0.03), a = Vec3::UnitZ();
   const double m = sphere_mass();
   const double kn = dem::core::linear_kn_wall(1e8, kRadius);

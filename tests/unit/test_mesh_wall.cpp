@@ -3,9 +3,8 @@
 // two-triangle plate, a plate against the equivalent plane, and spheres pushed off a convex edge
 // and a vertex of a cube (MODELS.md section 0: the normal points from the closest wall point to
 // the centre).
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -179,9 +178,10 @@ TEST_CASE("a two-triangle mesh plate gives the contact force of the equivalent p
 // A sphere overlapping a convex feature by delta0, at rest, centre on the line p + s u from the
 // edge (vertex) point p: the force is kn delta0 u along the feature's normal u (not a face
 // normal), and the sphere is pushed off along u with speed delta0 sqrt(kn / m) (energy), no spin.
-TEST_CASE("a sphere pushed off a convex edge or vertex of a cube mesh moves along the feature "
-          "normal",
-          "[unit][mesh][wall]") {
+TEST_CASE(
+    "a sphere pushed off a convex edge or vertex of a cube mesh moves along the feature "
+    "normal",
+    "[unit][mesh][wall]") {
   const double side = 0.1, r = 0.01, delta0 = 1e-5;
   const double phi = 30.0 * std::numbers::pi / 180.0;
   struct Case {

@@ -15,7 +15,6 @@
 // x^n from x^{n+1} is needed: x^{n+1} x v^{n+1/2} = x^n x v^{n+1/2}), for any sequence of steps
 // (the automatic time step varies at rebuilds here).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "core/counter_rng.hpp"
@@ -30,7 +29,7 @@ namespace {
 struct Totals {
   Vec3 momentum = Vec3::Zero();
   Vec3 angular = Vec3::Zero();
-  Vec3 spin = Vec3::Zero();  // the part sum I w
+  Vec3 spin = Vec3::Zero();     // the part sum I w
   double momentum_scale = 0.0;  // sum m |v|
   double angular_scale = 0.0;   // sum m |x| |v| + I |w|
   double spin_scale = 0.0;      // sum I |w|

@@ -11,9 +11,8 @@
 //     stays constant, the contact sticks when mu >= u / (kappa v_n), and after the half period u
 //     is reversed: u' = -u. J = (2m/7)(u' - u) = -(4/7) m v_t gives v_x' = (3/7) v_t and
 //     w_y' = (10/7) v_t / r.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -47,8 +46,8 @@ struct ImpactOutcome {
     return p;
   }
   int slipping_steps() const {
-    return static_cast<int>(std::count_if(steps.begin(), steps.end(),
-                                          [](const ContactStep& c) { return c.slipping; }));
+    return static_cast<int>(
+        std::count_if(steps.begin(), steps.end(), [](const ContactStep& c) { return c.slipping; }));
   }
 };
 
