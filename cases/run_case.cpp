@@ -29,9 +29,10 @@ std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const double reach = par::interaction_reach(state, col);
   const int slab_axis = d.method == "slabs" ? d.slab_axis : -1;
+  const double rebalance = d.method == "slabs" ? 0.0 : d.rebalance_threshold;  // slabs stay slabs
   try {
     return std::make_unique<par::MpiHalo>(
-        comm, par::initial_partition(comm, state, reach, slab_axis), reach);
+        comm, par::initial_partition(comm, state, reach, slab_axis), reach, rebalance);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const core::InvariantError*>(&e)) throw;
     throw InputError(str("cannot decompose the domain over ", col.size(), " ranks: ", e.what()));
@@ -116,7 +117,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   getrusage(RUSAGE_SELF, &usage);
   const std::int64_t rss_kb = col.sum(usage.ru_maxrss);
   const nlohmann::json summary =
-      make_summary(p.config, p.state, results, timers, col, wall_seconds, rss_kb);
+      make_summary(p.config, p.state, results, timers, col, wall_seconds, rss_kb, halo.stats());
   if (root) {
     io::write_json_atomically(out / "summary.json", summary);
     if (run.verbose) print_timer_table(summary);

@@ -31,7 +31,7 @@ void write_series_row(RunContext& run, const std::string&, const core::Measures&
   std::vector<double> row{static_cast<double>(s.step), s.time, s.dt, m.kinetic_energy,
                           m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
                           static_cast<double>(m.contacts), static_cast<double>(m.wall_contacts),
-                          m.coordination};
+                          m.coordination, m.imbalance};
   for (const core::Wall& w : s.walls)
     for (int c = 0; c < 3; ++c) row.push_back(w.force[c]);
   run.series.row(row);
@@ -55,7 +55,7 @@ void print_progress(const RunContext& run, const io::StageConfig& stage, std::in
 std::vector<std::string> series_columns(const core::State& s) {
   std::vector<std::string> c{"step", "time", "dt", "kinetic_energy", "unbalanced_ratio",
                              "mean_contact_force", "max_contact_force", "contacts",
-                             "wall_contacts", "coordination"};
+                             "wall_contacts", "coordination", "imbalance"};
   for (const core::Wall& w : s.walls)
     for (const char* axis : {"_fx", "_fy", "_fz"}) c.push_back(w.name + axis);
   return c;

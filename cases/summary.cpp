@@ -48,7 +48,8 @@ json resolved_parameters(const io::CaseConfig& c, const core::State& s, std::int
 
 json make_summary(const io::CaseConfig& c, const core::State& s,
                   const std::vector<StageResult>& stages, const core::StageTimers& timers,
-                  core::Collectives& col, double wall_seconds, std::int64_t peak_rss_kb) {
+                  core::Collectives& col, double wall_seconds, std::int64_t peak_rss_kb,
+                  const core::HaloStats& halo) {
   json j;
   j["case"] = c.name;
   j["ranks"] = col.size();
@@ -96,6 +97,11 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
         {"min", col.min(t)}, {"avg", sum_t / col.size()}, {"max", col.max(t)}};
   }
   j["timers"] = table;
+  j["halo"] = {{"bytes_sent", col.sum(halo.bytes_sent)},
+               {"messages_sent", col.sum(halo.messages_sent)},
+               {"rebalances", halo.rebalances},
+               {"last_imbalance_before", halo.last_imbalance_before},
+               {"last_imbalance_after", halo.last_imbalance_after}};
   return j;
 }
 

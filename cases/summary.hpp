@@ -14,7 +14,8 @@ nlohmann::json resolved_parameters(const io::CaseConfig& config, const core::Sta
 nlohmann::json make_summary(const io::CaseConfig& config, const core::State& state,
                             const std::vector<StageResult>& stages,
                             const core::StageTimers& timers, core::Collectives& collectives,
-                            double wall_seconds, std::int64_t peak_rss_kb);
+                            double wall_seconds, std::int64_t peak_rss_kb,
+                            const core::HaloStats& halo);
 void print_timer_table(const nlohmann::json& summary);
 
 }  // namespace dem::cases

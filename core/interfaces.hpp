@@ -31,12 +31,20 @@ class Collectives {
   virtual void throw_if_any(const FaultFlags& faults) = 0;
 };
 
+// What the halo did, for summary.json and the benchmarks (this rank's counts).
+struct HaloStats {
+  std::int64_t bytes_sent = 0, messages_sent = 0;
+  std::int64_t rebalances = 0;
+  double last_imbalance_before = 1.0, last_imbalance_after = 1.0;  // max/mean owned pebbles
+};
+
 class Halo {
  public:
   virtual ~Halo() = default;
   virtual void migrate(State& state) = 0;
   virtual void exchange_ghosts(State& state) = 0;
   virtual void update_ghosts(State& state) = 0;
+  virtual HaloStats stats() const { return {}; }
 };
 
 }  // namespace dem::core

@@ -54,6 +54,9 @@ Measures measure(const State& s, Collectives& col) {
   m.contacts = col.sum(n_contacts);
   m.wall_contacts = col.sum(n_wall);
   m.candidate_pairs = col.sum(n_candidates);
+  const std::int64_t pebbles = col.sum(static_cast<std::int64_t>(pb.n_owned));
+  const double max_pebbles = col.max(static_cast<double>(pb.n_owned));
+  m.imbalance = pebbles > 0 ? max_pebbles * col.size() / static_cast<double>(pebbles) : 1.0;
   m.kinetic_energy = sums[kKinetic].value();
   m.max_contact_force = col.max(max_force);
   m.max_speed = std::sqrt(col.max(max_speed2));

@@ -24,6 +24,7 @@ struct Measures {
   double unbalanced_ratio = 0.0;    // mean unbalanced / mean contact force (inf without contacts)
   double coordination = 0.0;        // 2 * contacts / bodies
   double max_speed = 0.0;
+  double imbalance = 1.0;          // max / mean owned pebbles per rank
 };
 
 Measures measure(const State& state, Collectives& collectives);

@@ -216,6 +216,9 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     const std::string axis = t->string("slab_axis", "z");
     t->require(axis == "x" || axis == "y" || axis == "z", "slab_axis", "must be \"x\", \"y\" or \"z\"");
     c.decomposition.slab_axis = axis[0] - 'x';
+    c.decomposition.rebalance_threshold = t->number("rebalance_threshold", 1.2);
+    t->require(c.decomposition.rebalance_threshold == 0.0 || c.decomposition.rebalance_threshold > 1.0,
+               "rebalance_threshold", "must be > 1 (max/mean work per rank), or 0 to never rebalance");
     t->finish();
   }
   top.finish();

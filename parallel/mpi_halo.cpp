@@ -120,8 +120,9 @@ double distance_to_block(const BlockGrid& g, int block, const Vec3& x) {
 
 }  // namespace
 
-MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach)
-    : partition_(std::move(partition)), reach_(reach) {
+MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach,
+                 double rebalance_threshold)
+    : partition_(std::move(partition)), reach_(reach), rebalance_threshold_(rebalance_threshold) {
   check_mpi(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
   check_mpi(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
   check_mpi(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
@@ -135,9 +136,33 @@ MpiHalo::~MpiHalo() {
   if (!finalized && comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
 }
 
+core::HaloStats MpiHalo::stats() const {
+  return {bytes_sent_, messages_sent_, rebalances_, imbalance_before_, imbalance_after_};
+}
+
+// Work per rank = owned pebbles (exact integers, so the decision is the same on every rank).
+void MpiHalo::rebalance_if_needed(const core::State& s) {
+  if (rebalance_threshold_ <= 1.0 || first_migration_) return;
+  const BlockGrid& grid = partition_.grid();
+  std::vector<std::int64_t> weights(grid.count(), 0);
+  for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
+    weights[grid.block_of(s.bodies.x[b])] += s.templates[s.bodies.tmpl[b]].size();
+  std::vector<std::int64_t> global(weights.size());
+  check_mpi(MPI_Allreduce(weights.data(), global.data(), static_cast<int>(weights.size()),
+                          MPI_INT64_T, MPI_SUM, comm_),
+            "MPI_Allreduce(block weights)");
+  const double before = partition_.imbalance(global);
+  if (before <= rebalance_threshold_) return;
+  partition_ = BlockPartition::partition(comm_, grid, weights);
+  imbalance_before_ = before;
+  imbalance_after_ = partition_.imbalance(global);
+  ++rebalances_;
+}
+
 void MpiHalo::migrate(core::State& s) {
   core::BodyStore& bd = s.bodies;
   bd.resize(bd.n_owned);  // ghosts are rebuilt by exchange_ghosts
+  rebalance_if_needed(s);
   std::vector<std::vector<BodyRecord>> out(size_);
   std::vector<core::Gid> leaving;
   std::vector<std::size_t> keep;

@@ -23,7 +23,9 @@ class MpiHalo final : public core::Halo {
  public:
   // reach: the largest centre distance at which two bodies can interact before the next rebuild
   // (2 x largest bounding radius + skin).
-  MpiHalo(MPI_Comm comm, BlockPartition partition, double reach);
+  // rebalance_threshold > 1: at a migration, when max/mean of the owned pebbles per rank exceeds
+  // it, the blocks are re-partitioned (METIS, weights = owned pebbles per block); 0: never.
+  MpiHalo(MPI_Comm comm, BlockPartition partition, double reach, double rebalance_threshold = 0.0);
   ~MpiHalo() override;
   MpiHalo(const MpiHalo&) = delete;
   MpiHalo& operator=(const MpiHalo&) = delete;
@@ -33,15 +35,19 @@ class MpiHalo final : public core::Halo {
   void update_ghosts(core::State& state) override;
 
   const BlockPartition& partition() const { return partition_; }
-  std::int64_t bytes_sent() const { return bytes_sent_; }
-  std::int64_t messages_sent() const { return messages_sent_; }
+  core::HaloStats stats() const override;
 
  private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, size_ = 1;
   BlockPartition partition_;
+  void rebalance_if_needed(const core::State& state);
+
   double reach_;
+  double rebalance_threshold_;
   bool first_migration_ = true;
+  std::int64_t rebalances_ = 0;
+  double imbalance_before_ = 1.0, imbalance_after_ = 1.0;
   std::vector<std::vector<int>> export_lists_;  // per rank: owned body indices sent as ghosts
   std::vector<int> import_counts_;              // per rank: ghosts received
   std::int64_t bytes_sent_ = 0, messages_sent_ = 0;
