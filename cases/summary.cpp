@@ -19,7 +19,8 @@ json measures_json(const core::Measures& m) {
           {"mean_contact_force", m.mean_contact_force},
           {"max_contact_force", m.max_contact_force},
           {"coordination", m.coordination},
-          {"max_speed", m.max_speed}};
+          {"max_speed", m.max_speed},
+          {"imbalance", m.imbalance}};
 }
 }  // namespace
 
