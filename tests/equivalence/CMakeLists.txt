@@ -8,11 +8,10 @@ add_test(NAME equivalence_default_case_np1_vs_np2
                  ${PROJECT_SOURCE_DIR}/cases/settling_bed/mini.toml 1 2 --
                  --set stages.pour.max_time=0.5 --set stages.settle.max_time=0.1
                  --set output.snapshot_interval=5000)
-# 1, 2 and 3 ranks, METIS and forced slab partitions, with migrations and moving contacts.
+# 5,000 spheres, gravity, plane walls, two moving walls: 1, 2 and 3 ranks, METIS and forced
+# slab partitions, with migrations, rebalancing and moving contacts.
 add_test(NAME equivalence_ranks_and_partitions_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${PROJECT_SOURCE_DIR}/cases/settling_bed/mini.toml 1 2 3 2:slabs:z 3:slabs:x --
-                 --set stages.pour.max_time=0.3 --set stages.settle.max_time=0.05
-                 --set output.snapshots=false)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/moving_wall_5k.toml 1 2 3 2:slabs:z 3:slabs:x)
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
                      PROPERTIES TIMEOUT 900 LABELS equivalence ENVIRONMENT "${DEM_MPI_ENV}")

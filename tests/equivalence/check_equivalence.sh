@@ -23,9 +23,15 @@ work, configs = sys.argv[1], sys.argv[2:]
 def load(c):
     return json.load(open(f"{work}/{c.replace(':', '_')}/summary.json"))
 def results(s):
-    drop = {"wall_seconds", "timers", "peak_rss_kb", "timed_seconds", "bodies_steps_per_second", "ranks"}
+    # What may differ: timings, memory, the rank count itself, halo traffic and work imbalance.
+    drop = {"wall_seconds", "timers", "peak_rss_kb", "timed_seconds", "bodies_steps_per_second",
+            "ranks", "halo"}
+    def measures(m):
+        return {k: v for k, v in m.items() if k != "imbalance"} if m else m
     r = {k: v for k, v in s.items() if k not in drop}
-    r["stages"] = [{k: v for k, v in st.items() if k != "wall_seconds"} for st in s["stages"]]
+    r["final"] = measures(r.get("final"))
+    r["stages"] = [{k: (measures(v) if k == "final" else v) for k, v in st.items() if k != "wall_seconds"}
+                   for st in s["stages"]]
     return r
 ref = load(configs[0])
 ok = True
