@@ -138,7 +138,7 @@ run_dem() {
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
   echo "== $tag $(date +%T) load $LOAD1"
   $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" "$DEM_BIN" run "$ROOT/bench/w1/w1_$s.toml" --out "$out" \
-      --set "$DEM_KEY_BED=$PEERS/data/bed_$s.data.gz" --set "$DEM_KEY_SETTLE=$nset" \
+      --set "$DEM_KEY_BED=\"$PEERS/data/bed_$s.data.gz\"" --set "$DEM_KEY_SETTLE=$nset" \
       --set "$DEM_KEY_TIMED=$nrun" $DEM_EXTRA_SET > "$log" 2>&1
   local rc=$? status=ok steps loop rep_rss contacts builds neigh
   read -r steps loop rep_rss contacts builds neigh < <(python3 - "$out/summary.json" <<'EOF' 2>/dev/null

@@ -10,8 +10,11 @@
 //     one of its blocks (brute force), which includes every body within reach of one of its own
 //     bodies; no duplicates, none owned here, records equal the owners';
 //   - update_ghosts: after the owners move (less than skin/2) the ghosts equal them bit for bit;
-//   - full dynamics (core::advance in a box of plane walls) on METIS and slab partitions: the state
-//     hash equals that of the same gas run on one process with SingleRankHalo, at every checkpoint;
+//   - all of the above also with dynamic rebalancing (the partition changes inside migrate);
+//   - full dynamics (core::advance, 2000 steps of the gas settling under gravity in a box of plane
+//     walls) on METIS and slab partitions, with and without rebalancing: the state hash equals that
+//     of the same gas run on one process with SingleRankHalo, at every checkpoint, and so do the
+//     contact counts, the kinetic energy, the rebuild count and the critical time step;
 //   - a gas in one corner of a slab partition, where a rank owns nothing (and on 2 ranks holds only
 //     ghosts): no hang, the same hash.
 // Failures are reduced over the ranks so every rank exits with the same code; CHECK (not REQUIRE)
@@ -65,15 +68,16 @@ int world_size() {
 // spin and orientation. Everything is a pure function of the gid.
 
 constexpr std::uint64_t kSeed = 0x5eed4a10;
-constexpr double kR0 = 1e-3;         // mean radius (m)
-constexpr double kSpacing = 3e-3;    // lattice spacing: > 2 x 1.2 kR0 + 2 x kJitter
-constexpr double kJitter = 0.2e-3;   // lattice jitter per axis, at most
+constexpr double kR0 = 1e-3;        // mean radius (m)
+constexpr double kSpacing = 3e-3;   // lattice spacing: > 2 x 1.2 kR0 + 2 x kJitter
+constexpr double kJitter = 0.2e-3;  // lattice jitter per axis, at most
 constexpr double kWallMargin = 0.5e-3;
 constexpr double kSkin = 0.3e-3;
 constexpr double kDensity = 2650.0;
 constexpr double kSpeed = 1.0;       // m/s, std dev per component
 constexpr double kSpin = 100.0;      // rad/s, std dev per component
-constexpr double kDt = 2e-6;         // fixed step, well below the critical estimate (checked)
+constexpr double kDt = 4e-6;         // fixed step, well below the critical estimate (checked)
+constexpr double kGravity = 1000.0;  // m/s^2 (the dynamics tests): the gas settles into a bed
 
 struct Lattice {
   const char* name;
@@ -82,7 +86,7 @@ struct Lattice {
   Vec3 extent() const { return kSpacing * Vec3(nx, ny, nz); }
 };
 
-constexpr Lattice kGas{"gas", 15, 15, 14};          // 3150 bodies
+constexpr Lattice kGas{"gas", 15, 15, 14};            // 3150 bodies
 constexpr Lattice kCornerGas{"corner gas", 6, 6, 6};  // 216 bodies
 
 double uniform(std::uint64_t purpose, Gid g, std::uint64_t counter) {
@@ -120,7 +124,8 @@ Motion motion_of(Gid g, int k) {
     m.w[c] = kSpin * normal(core::kPurposeVelocity, g, c0 + 3 + c);
   }
   m.q = Quat(normal(core::kPurposeOrientation, g, c0), normal(core::kPurposeOrientation, g, c0 + 1),
-             normal(core::kPurposeOrientation, g, c0 + 2), normal(core::kPurposeOrientation, g, c0 + 3));
+             normal(core::kPurposeOrientation, g, c0 + 2),
+             normal(core::kPurposeOrientation, g, c0 + 3));
   m.q.normalize();
   return m;
 }
@@ -160,6 +165,7 @@ core::State make_gas(const Lattice& lat, bool walls, bool decorated) {
   }
   s.bodies.n_owned = s.bodies.size();
   if (walls) {
+    s.gravity = Vec3(0.0, 0.0, -kGravity);
     const Vec3 lo = Vec3::Constant(-kWallMargin), hi = lat.extent() + Vec3::Constant(kWallMargin);
     for (int axis = 0; axis < 3; ++axis) {
       for (const int side : {0, 1}) {
@@ -328,8 +334,7 @@ core::ContactHistory history_of(Gid g, int epoch, int kind) {
 }
 
 bool same_history(const core::ContactHistory& a, const core::ContactHistory& b) {
-  return same_bits(a.fs.data(), b.fs.data(), 3) && same_bits(&a.fn, &b.fn, 1) &&
-         a.flags == b.flags;
+  return same_bits(a.fs.data(), b.fs.data(), 3) && same_bits(&a.fn, &b.fn, 1) && a.flags == b.flags;
 }
 
 // Pair histories in transit, put there by the owner of g for every owned body g (as
@@ -403,8 +408,8 @@ void check_ownership(const core::State& s, const BlockPartition& partition, cons
     const Rec want = expected_record(lat, g, position_at(lat, g, epoch), epoch);
     if (!same_body(record_of(s.bodies, b, rank), want)) ++wrong_record, first_bad = g;
   }
-  INFO("rank " << rank << ", epoch " << epoch << ", owned " << s.bodies.n_owned
-               << ", a bad gid " << first_bad);
+  INFO("rank " << rank << ", epoch " << epoch << ", owned " << s.bodies.n_owned << ", a bad gid "
+               << first_bad);
   CHECK(wrong_owner == 0);
   CHECK(wrong_record == 0);
 }
@@ -464,9 +469,9 @@ void check_ghosts(const core::State& s, const BlockPartition& partition, double 
   CHECK(ghost_dup == 0);
   CHECK(ghost_owned_here == 0);
   CHECK(ghost_bad_record == 0);
-  CHECK(missing_needed == 0);   // (a) completeness: every body within reach of an owned body
-  CHECK(junk == 0);             // (b) every ghost within reach of a block of this rank
-  CHECK(missing_block == 0);    //     and all of those are ghosts
+  CHECK(missing_needed == 0);         // (a) completeness: every body within reach of an owned body
+  CHECK(junk == 0);                   // (b) every ghost within reach of a block of this rank
+  CHECK(missing_block == 0);          //     and all of those are ghosts
   CHECK(needed_outside_blocks == 0);  // sanity of the oracle: owned bodies lie in own blocks
 }
 
@@ -519,8 +524,10 @@ std::int64_t expected_histories(const BlockPartition& old_partition,
     const int o = before[g];
     const std::size_t n_before = pairs->size() + walls->size();
     const Gid p = partner_of(g, n), p2 = partner2_of(g, n);
-    if (o == me || leaves_to_me(g, o) || leaves_to_me(p, o)) pairs->push_back(pair_entry(g, n, epoch, 1));
-    if (o == me || leaves_to_me(g, o) || leaves_to_me(p2, o)) pairs->push_back(pair_entry(g, n, epoch, 2));
+    if (o == me || leaves_to_me(g, o) || leaves_to_me(p, o))
+      pairs->push_back(pair_entry(g, n, epoch, 1));
+    if (o == me || leaves_to_me(g, o) || leaves_to_me(p2, o))
+      pairs->push_back(pair_entry(g, n, epoch, 2));
     if (o == me || leaves_to_me(g, o)) walls->push_back(wall_entry(g, epoch));
     if (o != me) arrivals += static_cast<std::int64_t>(pairs->size() + walls->size() - n_before);
   }
@@ -573,7 +580,6 @@ bool same_on_every_rank(const std::vector<int>& values) {
 // The migration, ghost and update scenario on one partition (every check collective).
 // rebalance: the halo's threshold (0: never; the corner epoch is far above any threshold).
 void run_migration_scenario(int slab_axis, double rebalance) {
-  const int rank = world_rank();
   const Lattice& lat = kGas;
   const Gid n = lat.count();
   core::State s = make_gas(lat, false, true);
@@ -657,7 +663,8 @@ RunResult run_dynamics(core::State& s, core::Halo& halo, core::Collectives& col,
   out.dt_critical = s.dt_critical;
   for (int step = 1; step <= steps; ++step) {
     core::advance(s, halo, col, timers);
-    if (std::find(std::begin(kCheckpoints), std::end(kCheckpoints), step) != std::end(kCheckpoints) ||
+    if (std::find(std::begin(kCheckpoints), std::end(kCheckpoints), step) !=
+            std::end(kCheckpoints) ||
         step == steps)
       out.hashes.push_back(core::state_hash(s, col));
   }
@@ -683,7 +690,8 @@ const RunResult& reference(const Lattice& lat, int steps) {
     par::SingleRankHalo halo;
     core::rebuild(s, halo, self);
     r = run_dynamics(s, halo, self, steps);
-    for (const std::string& h : r.hashes) text.insert(text.end(), h.begin(), h.end()), text.push_back('\n');
+    for (const std::string& h : r.hashes)
+      text.insert(text.end(), h.begin(), h.end()), text.push_back('\n');
   }
   int len = static_cast<int>(text.size());
   MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -696,8 +704,10 @@ const RunResult& reference(const Lattice& lat, int steps) {
   r.hashes.clear();
   std::string line;
   for (const char c : text) {
-    if (c == '\n') r.hashes.push_back(line), line.clear();
-    else line.push_back(c);
+    if (c == '\n')
+      r.hashes.push_back(line), line.clear();
+    else
+      line.push_back(c);
   }
   r.contacts = ints[0], r.wall_contacts = ints[1], r.rebuilds = ints[2];
   r.kinetic_energy = reals[0], r.dt_critical = reals[1];
@@ -720,8 +730,9 @@ void check_same_run(const RunResult& got, const RunResult& want) {
       first_diff = k;
       break;
     }
-  INFO("first differing checkpoint " << first_diff << " of " << want.hashes.size()
-       << " (steps 1, 10, 100, 500, 1000, 1500, 2000)");
+  INFO("first differing checkpoint: " << (first_diff < std::size(kCheckpoints)
+                                              ? "step " + std::to_string(kCheckpoints[first_diff])
+                                              : std::string("none")));
   CHECK(got.hashes == want.hashes);
   CHECK(got.contacts == want.contacts);
   CHECK(got.wall_contacts == want.wall_contacts);
@@ -734,25 +745,28 @@ void check_same_run(const RunResult& got, const RunResult& want) {
 
 }  // namespace
 
-TEST_CASE("migration keeps every gid once, at rank_of(x), with its record and histories; ghosts "
-          "equal the brute-force set and follow their owners",
-          "[mpi][halo]") {
+TEST_CASE(
+    "migration keeps every gid once, at rank_of(x), with its record and histories; ghosts "
+    "equal the brute-force set and follow their owners",
+    "[mpi][halo]") {
   struct Variant {
     int slab_axis;
     double rebalance;
   };
   for (const Variant v : {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{2, 0.0}, Variant{-1, 1.2}}) {
     DYNAMIC_SECTION("on " << world_size() << " ranks, "
-                          << (v.slab_axis < 0 ? std::string("METIS") : "slabs along " + std::to_string(v.slab_axis))
+                          << (v.slab_axis < 0 ? std::string("METIS")
+                                              : "slabs along " + std::to_string(v.slab_axis))
                           << (v.rebalance > 0.0 ? ", rebalancing" : "")) {
       run_migration_scenario(v.slab_axis, v.rebalance);
     }
   }
 }
 
-TEST_CASE("2000 steps of a gas in a box give the one-process state hash on METIS and slab "
-          "partitions",
-          "[mpi][halo][dynamics]") {
+TEST_CASE(
+    "2000 steps of a gas in a box give the one-process state hash on METIS and slab "
+    "partitions",
+    "[mpi][halo][dynamics]") {
   constexpr int kSteps = 2000;
   const Gid n = kGas.count();
   const RunResult& want = reference(kGas, kSteps);
@@ -762,34 +776,53 @@ TEST_CASE("2000 steps of a gas in a box give the one-process state hash on METIS
   CHECK(want.dt_critical > 2.0 * kDt);
   CHECK(want.rebuilds > 20);  // bodies move: many rebuilds, hence migrations
   CHECK(want.contacts > 0);
-  for (const int slab_axis : {-1, 0, 1}) {
+  // The gas settles to the bottom: z slabs and the initial METIS parts become unbalanced, so the
+  // rebalancing variants re-partition during the run.
+  struct Variant {
+    int slab_axis;
+    double rebalance;
+  };
+  for (const Variant v :
+       {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{1, 0.0}, Variant{-1, 1.1}, Variant{2, 1.1}}) {
     DYNAMIC_SECTION("on " << world_size() << " ranks, "
-                          << (slab_axis < 0 ? std::string("METIS") : "slabs along " + std::to_string(slab_axis))) {
+                          << (v.slab_axis < 0 ? std::string("METIS")
+                                              : "slabs along " + std::to_string(v.slab_axis))
+                          << (v.rebalance > 0.0 ? ", rebalancing" : "")) {
       core::State s = make_gas(kGas, true, false);
       par::MpiCollectives col(MPI_COMM_WORLD);
       const double reach = par::interaction_reach(s, col);
-      par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, slab_axis),
-                        reach);
+      par::MpiHalo halo(MPI_COMM_WORLD,
+                        par::initial_partition(MPI_COMM_WORLD, s, reach, v.slab_axis), reach,
+                        v.rebalance);
       core::rebuild(s, halo, col);
       const std::vector<int> owner_start = owners(s, n);
       const RunResult got = run_dynamics(s, halo, col, kSteps);
       const std::vector<int> owner_end = owners(s, n);
       int moved = 0, lost = 0;
-      for (Gid g = 1; g <= n; ++g) moved += owner_start[g] != owner_end[g], lost += owner_end[g] < 0;
+      for (Gid g = 1; g <= n; ++g)
+        moved += owner_start[g] != owner_end[g], lost += owner_end[g] < 0;
       const std::int64_t owned = col.sum(static_cast<std::int64_t>(s.bodies.n_owned));
-      INFO("bodies that changed rank " << moved << ", halo bytes " << halo.stats().bytes_sent
-                                       << ", messages " << halo.stats().messages_sent);
+      const core::HaloStats stats = halo.stats();
+      INFO("bodies that changed rank "
+           << moved << ", halo bytes " << stats.bytes_sent << ", messages " << stats.messages_sent
+           << ", rebalances " << stats.rebalances << " (last " << stats.last_imbalance_before
+           << " -> " << stats.last_imbalance_after << ")");
       CHECK(owned == n);
       CHECK(lost == 0);
       if (world_size() > 1) CHECK(moved > 0);
+      // The z slabs surely go out of balance as the gas settles (METIS parts may not: on 2 ranks
+      // they split across z).
+      if (world_size() > 1 && v.rebalance > 0.0 && v.slab_axis == 2) CHECK(stats.rebalances > 0);
+      if (v.rebalance == 0.0) CHECK(stats.rebalances == 0);
       check_same_run(got, want);
     }
   }
 }
 
-TEST_CASE("a slab partition where a rank owns nothing (and on 2 ranks holds only ghosts) runs "
-          "without hanging and gives the one-process hash",
-          "[mpi][halo][dynamics]") {
+TEST_CASE(
+    "a slab partition where a rank owns nothing (and on 2 ranks holds only ghosts) runs "
+    "without hanging and gives the one-process hash",
+    "[mpi][halo][dynamics]") {
   constexpr int kSteps = 500;
   const int rank = world_rank(), size = world_size();
   const Gid n = kCornerGas.count();
