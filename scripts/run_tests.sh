@@ -8,6 +8,6 @@ scripts/build.sh
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
-export OMPI_MCA_rmaps_base_oversubscribe=true
+export OMPI_MCA_rmaps_base_oversubscribe=true OMPI_MCA_mpi_yield_when_idle=1
 cd build
 ctest --output-on-failure -j2 "$@"

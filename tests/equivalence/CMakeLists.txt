@@ -1,6 +1,7 @@
 # Equivalence: bitwise-identical results for any rank count and partition (DESIGN.md invariant 2).
 set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-    OMPI_MCA_rmaps_base_oversubscribe=true)
+    OMPI_MCA_rmaps_base_oversubscribe=true
+    OMPI_MCA_mpi_yield_when_idle=1)
 
 # The README's default case, shortened: 1 rank versus 2 ranks (the two-rank smoke test).
 add_test(NAME equivalence_default_case_np1_vs_np2
@@ -14,4 +15,4 @@ add_test(NAME equivalence_ranks_and_partitions_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/moving_wall_5k.toml 1 2 3 2:slabs:z 3:slabs:x)
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
-                     PROPERTIES TIMEOUT 900 LABELS equivalence ENVIRONMENT "${DEM_MPI_ENV}")
+                     PROPERTIES TIMEOUT 900 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")

@@ -1,7 +1,8 @@
 # MPI test programs: own main (MPI_Init + Catch2 session), failures reduced across ranks so every
 # rank returns the same code, CHECK between collectives, rank count in the test name.
 set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-    OMPI_MCA_rmaps_base_oversubscribe=true)
+    OMPI_MCA_rmaps_base_oversubscribe=true
+    OMPI_MCA_mpi_yield_when_idle=1)
 
 function(dem_mpi_test name source)
   add_executable(${name} ${source})
@@ -10,7 +11,8 @@ function(dem_mpi_test name source)
     add_test(NAME ${name}_np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
                      $<TARGET_FILE:${name}>)
-    set_tests_properties(${name}_np${np} PROPERTIES TIMEOUT 120 LABELS mpi
+    # PROCESSORS: ctest -j does not run other tests on the cores these ranks use.
+    set_tests_properties(${name}_np${np} PROPERTIES TIMEOUT 300 LABELS mpi PROCESSORS ${np}
                          ENVIRONMENT "${DEM_MPI_ENV};DEM_TEST_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}_np${np}")
   endforeach()
 endfunction()

@@ -149,7 +149,7 @@ TEST_CASE("counter rng is a pure function of its key", "[unit][rng]") {
   CHECK(by_id.size() == 10000);
 }
 
-TEST_CASE("counter uniform lies in [0, 1) with the right mean and variance", "[unit][rng]") {
+TEST_CASE("counter uniform lies in the half-open unit interval with the right mean and variance", "[unit][rng]") {
   constexpr int kDraws = 100000;
   double sum = 0;
   double sum_sq = 0;

@@ -1,7 +1,8 @@
 # Verification: whole runs of the dem executable checked against physical expectations and
 # against themselves.
 set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-    OMPI_MCA_rmaps_base_oversubscribe=true)
+    OMPI_MCA_rmaps_base_oversubscribe=true
+    OMPI_MCA_mpi_yield_when_idle=1)
 
 add_test(NAME verification_settle_5k
          COMMAND bash -c "$<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/settle_5k.toml --out settle_5k --quiet && python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_settle.py settle_5k/summary.json 0.0085")
