@@ -5,7 +5,8 @@ set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
     OMPI_MCA_mpi_yield_when_idle=1)
 
 function(dem_mpi_test name source)
-  add_executable(${name} ${source})
+  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test_main.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE dem_io dem_parallel dem_core Catch2::Catch2)
   foreach(np 1 2 3)
     add_test(NAME ${name}_np${np}

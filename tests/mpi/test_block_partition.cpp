@@ -3,8 +3,9 @@
 // balanced work and contiguous parts; a slab split of the same work is badly balanced; too many
 // ranks for the blocks is a clear error on every rank. Failures are reduced over the ranks so
 // every rank exits with the same code.
-#define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
+
+#include "mpi_test_main.hpp"
 #include <deque>
 #include <numeric>
 
@@ -13,22 +14,13 @@
 
 namespace {
 
+using dem::testing::world_rank;
+using dem::testing::world_size;
+
 using dem::core::str;
 using dem::par::BlockGrid;
 using dem::par::BlockPartition;
 using dem::par::Vec3;
-
-int world_rank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-int world_size() {
-  int size = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
 
 BlockGrid unit_grid(int nx, int ny, int nz) {
   BlockGrid grid;
@@ -238,17 +230,4 @@ TEST_CASE("a 40x40x40 grid partitions into valid contiguous parts", "[mpi][parti
     CHECK(partition.partition_seconds() >= 0.0);
     CHECK(BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work)) == partition);
   }
-}
-
-int main(int argc, char** argv) {
-  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) return 1;
-  int failed = 0;
-  {
-    Catch::Session session;
-    failed = session.run(argc, argv);
-  }
-  int worst = 0;
-  MPI_Allreduce(&failed, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
 }

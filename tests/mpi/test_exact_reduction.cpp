@@ -5,10 +5,11 @@
 // closed form of the set. Also: max/min/sum/sum_wrapping/any, and throw_if_any making every rank
 // throw the faulting rank's message. Failures are reduced over the ranks so every rank exits
 // with the same code.
-#define CATCH_CONFIG_RUNNER
 #include <algorithm>
 #include <bit>
 #include <catch2/catch.hpp>
+
+#include "mpi_test_main.hpp"
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -19,6 +20,9 @@
 #include "parallel/mpi_collectives.hpp"
 
 namespace {
+
+using dem::testing::world_rank;
+using dem::testing::world_size;
 
 using dem::core::ExactSum;
 using dem::core::str;
@@ -259,17 +263,4 @@ TEST_CASE("a fault raised on one rank makes every rank throw that rank's message
                       "rank 0: pebble of body 3 through wall 'floor'");
     CHECK_NOTHROW(collectives.throw_if_any(none));  // still in step after the throws
   }
-}
-
-int main(int argc, char** argv) {
-  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) return 1;
-  int failed = 0;
-  {
-    Catch::Session session;
-    failed = session.run(argc, argv);
-  }
-  int worst = 0;
-  MPI_Allreduce(&failed, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
 }

@@ -19,12 +19,13 @@
 //     ghosts): no hang, the same hash.
 // Failures are reduced over the ranks so every rank exits with the same code; CHECK (not REQUIRE)
 // between collectives.
-#define CATCH_CONFIG_RUNNER
 #include <mpi.h>
 
 #include <algorithm>
 #include <bit>
 #include <catch2/catch.hpp>
+
+#include "mpi_test_main.hpp"
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -42,6 +43,9 @@
 
 namespace {
 
+using dem::testing::world_rank;
+using dem::testing::world_size;
+
 using namespace dem;
 using core::Gid;
 using core::KeyedHistory;
@@ -50,18 +54,6 @@ using core::Quat;
 using core::Vec3;
 using par::BlockGrid;
 using par::BlockPartition;
-
-int world_rank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-int world_size() {
-  int size = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
 
 // ---------------------------------------------------------------------------------------------
 // The gas: spheres on a jittered lattice (no overlaps), radii in [0.8, 1.2] kR0, random velocity,
@@ -856,17 +848,4 @@ TEST_CASE(
     if (size == 3 && rank == 1) CHECK(owned_start > 0);
     check_same_run(got, want);
   }
-}
-
-int main(int argc, char** argv) {
-  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) return 1;
-  int failed = 0;
-  {
-    Catch::Session session;
-    failed = session.run(argc, argv);
-  }
-  int worst = 0;
-  MPI_Allreduce(&failed, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
 }

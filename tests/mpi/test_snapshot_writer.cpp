@@ -3,10 +3,11 @@
 // HDF5 C API; every value must come back in rank order, bit for bit. Failures are reduced over
 // the ranks so every rank exits with the same code. Output stays in $DEM_TEST_OUTPUT_DIR (default
 // <tmp>/dem_test_snapshot_writer_npN) for tests/mpi/read_snapshots_paraview.py.
-#define CATCH_CONFIG_RUNNER
 #include <hdf5.h>
 
 #include <catch2/catch.hpp>
+
+#include "mpi_test_main.hpp"
 #include <cstdlib>
 #include <fstream>
 #include <numeric>
@@ -18,24 +19,15 @@
 
 namespace {
 
+using dem::testing::world_rank;
+using dem::testing::world_size;
+
 namespace fs = std::filesystem;
 using dem::io::PebbleSnapshot;
 using dem::io::SnapshotEntry;
 using dem::io::SnapshotWriter;
 
 constexpr int kPebbles = 10;
-
-int world_rank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-int world_size() {
-  int size = 0;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
 
 fs::path output_root() {
   if (const char* dir = std::getenv("DEM_TEST_OUTPUT_DIR")) return dir;
@@ -343,20 +335,10 @@ TEST_CASE("a snapshot with no pebbles on any rank holds empty datasets, left out
   }
 }
 
-int main(int argc, char** argv) {
-  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) return 1;
-  int failed = 0;
-  {
-    if (world_rank() == 0) {
-      fs::remove_all(output_root());
-      fs::create_directories(output_root());
-    }
-    MPI_Barrier(MPI_COMM_WORLD);
-    Catch::Session session;
-    failed = session.run(argc, argv);
+void mpi_test_before_session() {
+  if (world_rank() == 0) {
+    fs::remove_all(output_root());
+    fs::create_directories(output_root());
   }
-  int worst = 0;
-  MPI_Allreduce(&failed, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
+  MPI_Barrier(MPI_COMM_WORLD);
 }

@@ -24,7 +24,7 @@ HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 CASES="$HERE/bad_inputs"
 read -r -a LAUNCHER <<< "${DEM_LAUNCHER:-}"
 CASE_TIMEOUT=${DEM_CASE_TIMEOUT:-60}
-SCRATCH=$(mktemp -d "${TMPDIR:-/tmp}/dem_bad_inputs.XXXXXX")
+SCRATCH=$(mktemp -d)
 trap 'rm -rf "$SCRATCH"' EXIT
 
 # Expectations, one line per case:  name | exit code | dem arguments | expected fragments
