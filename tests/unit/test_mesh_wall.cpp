@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/linear_contact.hpp"
+#include "support/mesh_shapes.hpp"
 #include "support/scenario.hpp"
 
 using dem::core::Vec3;
@@ -17,27 +18,10 @@ using dem::testing::Scenario;
 
 namespace {
 
-using Soup = std::vector<std::array<Vec3, 3>>;
+using dem::testing::Soup;
+using dem::testing::add_quad;
+using dem::testing::cube_soup;
 
-// Two triangles o, o+u, o+u+v and o, o+u+v, o+v: a parallelogram with normal along u x v; its
-// diagonal runs from o to o+u+v.
-void add_quad(Soup& soup, const Vec3& o, const Vec3& u, const Vec3& v) {
-  soup.push_back({o, o + u, o + u + v});
-  soup.push_back({o, o + u + v, o + v});
-}
-
-// Axis-aligned cube [origin, origin + side]^3, 12 triangles with outward normals.
-Soup cube_soup(const Vec3& origin, double side) {
-  const Vec3 x = side * Vec3::UnitX(), y = side * Vec3::UnitY(), z = side * Vec3::UnitZ();
-  Soup soup;
-  add_quad(soup, origin + z, x, y);  // top, +z
-  add_quad(soup, origin, y, x);      // bottom, -z
-  add_quad(soup, origin + x, y, z);  // +x
-  add_quad(soup, origin, z, y);      // -x
-  add_quad(soup, origin + y, z, x);  // +y
-  add_quad(soup, origin, x, z);      // -y
-  return soup;
-}
 
 // The square [-half, half]^2 in the plane z = 0; its seam is the diagonal y = x.
 Soup square_plate(double half) {
