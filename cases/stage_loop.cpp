@@ -26,7 +26,7 @@ void apply_stage(RunContext& run, const io::StageConfig& stage) {
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
 }
 
-void write_series_row(RunContext& run, const std::string&, const core::Measures& m) {
+void write_series_row(RunContext& run, const core::Measures& m) {
   const core::State& s = run.state;
   std::vector<double> row{static_cast<double>(s.step), s.time, s.dt, m.kinetic_energy,
                           m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
@@ -102,7 +102,7 @@ StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
     if (series_due || ratio_due) {
       const core::Measures m = core::measure(s, run.collectives);
       ratio = m.unbalanced_ratio;
-      if (series_due) write_series_row(run, stage.name, m);
+      if (series_due) write_series_row(run, m);
       if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
         break;

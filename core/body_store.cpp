@@ -25,7 +25,6 @@ void BodyStore::resize(std::size_t n) {
   tmpl.resize(n);
   material.resize(n);
   dof.resize(n, 0);
-  x_rebuild.resize(n);
 }
 
 std::size_t BodyStore::append(Gid id, const Vec3& pos, double mass_, const Vec3& inertia_,
@@ -34,7 +33,6 @@ std::size_t BodyStore::append(Gid id, const Vec3& pos, double mass_, const Vec3&
   resize(i + 1);
   gid[i] = id;
   x[i] = pos;
-  x_rebuild[i] = pos;
   mass[i] = mass_;
   inertia[i] = inertia_;
   scale[i] = scale_;
@@ -57,7 +55,6 @@ void BodyStore::permute(const std::vector<std::size_t>& order) {
   permute_one(tmpl, order);
   permute_one(material, order);
   permute_one(dof, order);
-  permute_one(x_rebuild, order);
 }
 
 }  // namespace dem::core

@@ -32,7 +32,6 @@ struct BodyStore {
   std::vector<int> tmpl;      // clump template id
   std::vector<int> material;
   std::vector<std::uint8_t> dof;  // DofFlag bits
-  std::vector<Vec3> x_rebuild;    // position at the last neighbour-list rebuild
   std::size_t n_owned = 0;
 
   std::size_t size() const { return gid.size(); }

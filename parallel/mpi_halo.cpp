@@ -15,7 +15,7 @@ namespace {
 // Everything a body carries from rank to rank (POD, sent as bytes).
 struct BodyRecord {
   core::Gid gid;
-  double x[3], q[4], v[3], w[3], inertia[3], x_rebuild[3];
+  double x[3], q[4], v[3], w[3], inertia[3];
   double mass, scale;
   std::int32_t tmpl, material;
   std::uint8_t dof;
@@ -35,7 +35,6 @@ BodyRecord pack(const core::BodyStore& b, std::size_t i) {
     r.v[c] = b.v[i][c];
     r.w[c] = b.w[i][c];
     r.inertia[c] = b.inertia[i][c];
-    r.x_rebuild[c] = b.x_rebuild[i][c];
   }
   r.q[0] = b.q[i].w(), r.q[1] = b.q[i].x(), r.q[2] = b.q[i].y(), r.q[3] = b.q[i].z();
   r.mass = b.mass[i];
@@ -52,7 +51,6 @@ void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
   b.v[i] = Vec3(r.v[0], r.v[1], r.v[2]);
   b.w[i] = Vec3(r.w[0], r.w[1], r.w[2]);
   b.inertia[i] = Vec3(r.inertia[0], r.inertia[1], r.inertia[2]);
-  b.x_rebuild[i] = Vec3(r.x_rebuild[0], r.x_rebuild[1], r.x_rebuild[2]);
   b.q[i] = core::Quat(r.q[0], r.q[1], r.q[2], r.q[3]);
   b.f[i] = Vec3::Zero();
   b.t[i] = Vec3::Zero();

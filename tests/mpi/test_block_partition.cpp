@@ -16,6 +16,7 @@ namespace {
 
 using dem::testing::world_rank;
 using dem::testing::world_size;
+using dem::testing::same_on_every_rank;
 
 using dem::core::str;
 using dem::par::BlockGrid;
@@ -28,18 +29,6 @@ BlockGrid unit_grid(int nx, int ny, int nz) {
   grid.block_size = Vec3(0.5, 0.25, 1.0);
   grid.dims = {nx, ny, nz};
   return grid;
-}
-
-// Collective: whether every rank holds the same vector (elementwise min == max over ranks).
-bool same_on_every_rank(const std::vector<int>& values) {
-  int count = static_cast<int>(values.size()), low_count = 0, high_count = 0;
-  MPI_Allreduce(&count, &low_count, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(&count, &high_count, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (low_count != high_count) return false;
-  std::vector<int> low(values.size()), high(values.size());
-  MPI_Allreduce(values.data(), low.data(), count, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(values.data(), high.data(), count, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return low == values && high == values;
 }
 
 // This rank's share of the global work per block: each block's work split as evenly as integers

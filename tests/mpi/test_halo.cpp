@@ -4,7 +4,7 @@
 //   - migration: after the first migrate (which keeps only the owned) and after later ones (the
 //     bodies scattered over and beyond the box, jittered across block boundaries, crowded into one
 //     corner so that ranks own nothing): every gid owned exactly once, by rank_of(x), its record
-//     (pose, velocities, mass, inertia, scale, template, material, dofs, rebuild position) intact;
+//     (pose, velocities, mass, inertia, scale, template, material, dofs) intact;
 //   - contact and wall histories of leaving bodies arrive at the new owners, once, bit for bit;
 //   - exchange_ghosts: the ghosts of a rank are exactly the bodies owned elsewhere within reach of
 //     one of its blocks (brute force), which includes every body within reach of one of its own
@@ -45,6 +45,7 @@ namespace {
 
 using dem::testing::world_rank;
 using dem::testing::world_size;
+using dem::testing::same_on_every_rank;
 
 using namespace dem;
 using core::Gid;
@@ -182,7 +183,7 @@ core::State make_gas(const Lattice& lat, bool walls, bool decorated) {
 struct Rec {
   Gid gid = 0;
   std::int32_t rank = 0, tmpl = 0, material = 0, dof = 0;
-  double x[3], q[4], v[3], w[3], inertia[3], x_rebuild[3], mass, scale;
+  double x[3], q[4], v[3], w[3], inertia[3], mass, scale;
 };
 
 Rec record_of(const core::BodyStore& b, std::size_t i, int rank) {
@@ -198,7 +199,6 @@ Rec record_of(const core::BodyStore& b, std::size_t i, int rank) {
     r.v[c] = b.v[i][c];
     r.w[c] = b.w[i][c];
     r.inertia[c] = b.inertia[i][c];
-    r.x_rebuild[c] = b.x_rebuild[i][c];
   }
   r.q[0] = b.q[i].w(), r.q[1] = b.q[i].x(), r.q[2] = b.q[i].y(), r.q[3] = b.q[i].z();
   r.mass = b.mass[i];
@@ -220,7 +220,7 @@ bool same_motion(const Rec& a, const Rec& b) {  // what update_ghosts refreshes
 bool same_body(const Rec& a, const Rec& b) {  // everything but the rank
   return a.gid == b.gid && a.tmpl == b.tmpl && a.material == b.material && a.dof == b.dof &&
          same_motion(a, b) && same_bits(a.inertia, b.inertia, 3) &&
-         same_bits(a.x_rebuild, b.x_rebuild, 3) && same_bits(&a.mass, &b.mass, 1) &&
+         same_bits(&a.mass, &b.mass, 1) &&
          same_bits(&a.scale, &b.scale, 1);
 }
 
@@ -555,18 +555,6 @@ void check_histories(core::State& s, const BlockPartition& old_partition,
   std::int64_t total = 0;
   MPI_Allreduce(&arrived, &total, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
   if (world_size() > 1) CHECK(total > 0);
-}
-
-// Collective: whether every rank holds the same vector.
-bool same_on_every_rank(const std::vector<int>& values) {
-  int count = static_cast<int>(values.size()), low_count = 0, high_count = 0;
-  MPI_Allreduce(&count, &low_count, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(&count, &high_count, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (low_count != high_count) return false;
-  std::vector<int> low(values.size()), high(values.size());
-  MPI_Allreduce(values.data(), low.data(), count, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(values.data(), high.data(), count, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return low == values && high == values;
 }
 
 // The migration, ghost and update scenario on one partition (every check collective).

@@ -39,16 +39,20 @@ std::size_t Scenario::add_sphere(const Vec3& x, double radius, const Vec3& v) {
   return b;
 }
 
+core::Wall& Scenario::push_wall(core::Wall w) {
+  w.material = 1;  // the wall material made by the constructor
+  w.mark_rebuild();
+  state.walls.push_back(std::move(w));
+  return state.walls.back();
+}
+
 core::Wall& Scenario::add_plane(const Vec3& point, const Vec3& normal) {
   core::Wall w;
   w.name = "plane" + std::to_string(state.walls.size());
   w.kind = core::WallKind::kPlane;
-  w.material = 1;
   w.origin = point;
   w.normal = normal.normalized();
-  w.mark_rebuild();
-  state.walls.push_back(w);
-  return state.walls.back();
+  return push_wall(std::move(w));
 }
 
 core::Wall& Scenario::add_mesh_wall(const std::vector<std::array<Vec3, 3>>& triangles,
@@ -56,11 +60,8 @@ core::Wall& Scenario::add_mesh_wall(const std::vector<std::array<Vec3, 3>>& tria
   core::Wall w;
   w.name = name;
   w.kind = core::WallKind::kMesh;
-  w.material = 1;
   w.mesh = std::make_shared<const core::TriMesh>(core::build_tri_mesh(triangles, name));
-  w.mark_rebuild();
-  state.walls.push_back(w);
-  return state.walls.back();
+  return push_wall(std::move(w));
 }
 
 core::Wall& Scenario::add_cylinder(const Vec3& point, const Vec3& axis, double radius,
@@ -68,14 +69,11 @@ core::Wall& Scenario::add_cylinder(const Vec3& point, const Vec3& axis, double r
   core::Wall w;
   w.name = "cylinder" + std::to_string(state.walls.size());
   w.kind = core::WallKind::kCylinder;
-  w.material = 1;
   w.origin = point;
   w.normal = axis.normalized();
   w.radius = radius;
   w.inside = inside;
-  w.mark_rebuild();
-  state.walls.push_back(w);
-  return state.walls.back();
+  return push_wall(std::move(w));
 }
 
 void Scenario::set_dt(double dt) {

@@ -31,6 +31,9 @@ struct Scenario {
   void start();  // first neighbour build; call after adding bodies and walls
   void step(int n = 1);
   std::size_t index_of(core::Gid gid) const;  // bodies are reordered at rebuilds
+
+ private:
+  core::Wall& push_wall(core::Wall w);  // material, rebuild mark, append
 };
 
 core::Material test_material(double emod, double kratio, double friction, double density = 2650.0);
