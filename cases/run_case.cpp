@@ -28,11 +28,14 @@ std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
                                       const core::State& state, const io::DecompositionConfig& d) {
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const double reach = par::interaction_reach(state, col);
-  const int slab_axis = d.method == "slabs" ? d.slab_axis : -1;
-  const double rebalance = d.method == "slabs" ? 0.0 : d.rebalance_threshold;  // slabs stay slabs
+  par::InitialSplit split = par::InitialSplit::metis();
+  if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
+  if (d.method == "bricks") split = par::InitialSplit::bricks();
+  // A forced split stays as it is.
+  const double rebalance = d.method == "metis" ? d.rebalance_threshold : 0.0;
   try {
     return std::make_unique<par::MpiHalo>(
-        comm, par::initial_partition(comm, state, reach, slab_axis), reach, rebalance);
+        comm, par::initial_partition(comm, state, reach, split), reach, rebalance);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const core::InvariantError*>(&e)) throw;
     throw InputError(str("cannot decompose the domain over ", col.size(), " ranks: ", e.what()));

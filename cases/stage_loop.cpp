@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cases/case_builder.hpp"
+#include "core/forces.hpp"
 
 namespace dem::cases {
 
@@ -24,6 +25,8 @@ void apply_stage(RunContext& run, const io::StageConfig& stage) {
                                                             : run.config.walls[w].velocity;
   }
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
+  // No wall is force-controlled yet: reactions are reduced only for output (series, summary).
+  s.wall_reactions_every_step = false;
 }
 
 void write_series_row(RunContext& run, const core::Measures& m) {
@@ -102,7 +105,10 @@ StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
     if (series_due || ratio_due) {
       const core::Measures m = core::measure(s, run.collectives);
       ratio = m.unbalanced_ratio;
-      if (series_due) write_series_row(run, m);
+      if (series_due) {
+        core::reduce_wall_reactions(s, run.collectives);  // this step's slot forces are still held
+        write_series_row(run, m);
+      }
       if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
         break;
@@ -127,6 +133,7 @@ StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
     }
   }
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  core::reduce_wall_reactions(s, run.collectives);
   result.final = core::measure(s, run.collectives);
   run.series.flush();
   return result;

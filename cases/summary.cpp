@@ -102,7 +102,14 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
                {"messages_sent", col.sum(halo.messages_sent)},
                {"rebalances", halo.rebalances},
                {"last_imbalance_before", halo.last_imbalance_before},
-               {"last_imbalance_after", halo.last_imbalance_after}};
+               {"last_imbalance_after", halo.last_imbalance_after},
+               {"ghosts_max", col.max(double(halo.ghosts))},
+               {"ghosts_mean", double(col.sum(halo.ghosts)) / col.size()},
+               {"owned_max", col.max(double(s.bodies.n_owned))},
+               {"neighbours_max", col.max(double(halo.neighbours))},
+               {"neighbours_mean", double(col.sum(halo.neighbours)) / col.size()},
+               {"blocks", halo.blocks},
+               {"edge_cut", halo.edge_cut}};
   return j;
 }
 

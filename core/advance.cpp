@@ -195,7 +195,7 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     ScopedStage t(timers, Stage::kGather);
     gather_forces(s);
   }
-  {
+  if (s.wall_reactions_every_step) {
     ScopedStage t(timers, Stage::kWallReduce);
     reduce_wall_reactions(s, collectives);
   }

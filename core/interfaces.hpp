@@ -36,6 +36,9 @@ struct HaloStats {
   std::int64_t bytes_sent = 0, messages_sent = 0;
   std::int64_t rebalances = 0;
   double last_imbalance_before = 1.0, last_imbalance_after = 1.0;  // max/mean owned pebbles
+  std::int64_t ghosts = 0;      // ghost bodies held now
+  std::int64_t neighbours = 0;  // ranks exchanged with
+  std::int64_t blocks = 0, edge_cut = 0;  // the partition: blocks, adjacent pairs split (global)
 };
 
 class Halo {

@@ -51,6 +51,9 @@ struct State {
   std::int64_t step = 0;
   std::int64_t rebuilds = 0;
   bool force_rebuild = true;
+  // Reduce wall reactions over the ranks inside every advance(). Only a wall controller needs
+  // them each step; the stage loop turns this off and reduces when it writes output.
+  bool wall_reactions_every_step = true;
   FaultFlags faults;
 };
 

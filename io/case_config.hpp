@@ -68,7 +68,7 @@ struct OutputConfig {
 };
 
 struct DecompositionConfig {
-  std::string method = "metis";  // metis | slabs (a forced slab split, for equivalence tests)
+  std::string method = "metis";  // metis | slabs (forced, equivalence tests) | bricks (baseline)
   int slab_axis = 2;             // 0 x, 1 y, 2 z
   double rebalance_threshold = 1.2;  // max/mean owned pebbles that triggers a re-partition; 0 off
 };

@@ -211,8 +211,9 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
   }
   if (auto t = top.table("decomposition")) {
     c.decomposition.method = t->string("method", "metis");
-    t->require(c.decomposition.method == "metis" || c.decomposition.method == "slabs", "method",
-               "must be \"metis\" or \"slabs\"");
+    t->require(c.decomposition.method == "metis" || c.decomposition.method == "slabs" ||
+                   c.decomposition.method == "bricks",
+               "method", "must be \"metis\", \"slabs\" or \"bricks\"");
     const std::string axis = t->string("slab_axis", "z");
     t->require(axis == "x" || axis == "y" || axis == "z", "slab_axis", "must be \"x\", \"y\" or \"z\"");
     c.decomposition.slab_axis = axis[0] - 'x';

@@ -324,6 +324,43 @@ BlockPartition BlockPartition::slabs(int nranks, const BlockGrid& grid, int axis
   return BlockPartition(grid, nranks, std::move(owner), Method::slabs, 0.0);
 }
 
+BlockPartition BlockPartition::bricks(int nranks, const BlockGrid& grid) {
+  check_grid(grid);
+  DEM_CHECK(nranks >= 1, "brick ranks ", nranks);
+  // Cut area of a px x py x pz split of the box: (px - 1) * Ly * Lz + ...; least wins.
+  const Vec3 len = grid.block_size.cwiseProduct(Vec3(grid.dims[0], grid.dims[1], grid.dims[2]));
+  std::array<int, 3> best = {0, 0, 0};
+  double best_area = std::numeric_limits<double>::infinity();
+  for (int px = 1; px <= nranks; ++px) {
+    if (nranks % px != 0 || px > grid.dims[0]) continue;
+    for (int py = 1; py <= nranks / px; ++py) {
+      if ((nranks / px) % py != 0 || py > grid.dims[1]) continue;
+      const int pz = nranks / px / py;
+      if (pz > grid.dims[2]) continue;
+      const double area = (px - 1) * len[1] * len[2] + (py - 1) * len[0] * len[2] +
+                          (pz - 1) * len[0] * len[1];
+      if (area < best_area) best_area = area, best = {px, py, pz};
+    }
+  }
+  if (best[0] == 0) throw too_many_ranks(nranks, grid.count(), " in a brick grid");
+  std::vector<int> owner(grid.count());
+  for (int b = 0; b < grid.count(); ++b) {
+    const auto c = grid.cell(b);
+    int brick[3];
+    for (int d = 0; d < 3; ++d)
+      brick[d] = static_cast<int>(std::int64_t(c[d]) * best[d] / grid.dims[d]);
+    owner[b] = (brick[2] * best[1] + brick[1]) * best[0] + brick[0];
+  }
+  return BlockPartition(grid, nranks, std::move(owner), Method::bricks, 0.0);
+}
+
+std::int64_t BlockPartition::edge_cut() const {
+  std::int64_t cut = 0;
+  for (int b = 0; b < int(owner_.size()); ++b)
+    grid_.for_each_neighbour(b, [&](int other) { cut += other > b && owner_[other] != owner_[b]; });
+  return cut;
+}
+
 std::vector<int> BlockPartition::blocks_of(int rank) const {
   std::vector<int> blocks;
   for (int b = 0; b < int(owner_.size()); ++b)

@@ -71,7 +71,7 @@ BlockGrid make_block_grid(const BlockGridRequest& request);
 
 class BlockPartition {
  public:
-  enum class Method { single_rank, metis_contiguous, metis, slabs };
+  enum class Method { single_rank, metis_contiguous, metis, slabs, bricks };
 
   // Collective over comm. local_weights: this rank's measured work per block (>= 0, one entry per
   // block of grid on every rank), e.g. the pebbles it owns in each block.
@@ -79,6 +79,10 @@ class BlockPartition {
                                   std::span<const std::int64_t> local_weights);
   // Block b goes to rank floor(index of b along axis * nranks / dims[axis]). Not collective.
   static BlockPartition slabs(int nranks, const BlockGrid& grid, int axis);
+  // A regular brick grid px x py x pz = nranks (the factorisation with the least cut area that
+  // fits the block grid), blocks split evenly along each axis, ignoring the work: the baseline
+  // METIS is compared with (bench/comm). Not collective.
+  static BlockPartition bricks(int nranks, const BlockGrid& grid);
 
   const BlockGrid& grid() const { return grid_; }
   int nranks() const { return nranks_; }
@@ -88,6 +92,8 @@ class BlockPartition {
   // Ranks other than `rank` that own a block adjacent (26-neighbourhood) to one of its blocks,
   // increasing.
   std::vector<int> neighbour_ranks(int rank) const;
+  // Adjacent (26-neighbourhood) block pairs owned by different ranks, each pair once.
+  std::int64_t edge_cut() const;
   // max / mean over ranks of the summed weights of their blocks (1 when all weights are 0).
   double imbalance(std::span<const std::int64_t> global_weights) const;
 

@@ -61,41 +61,71 @@ void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
   b.dof[i] = r.dof;
 }
 
-// Sends per-rank vectors of T to every rank; returns what arrived, in rank order.
+// Sends per-rank vectors of T (out[r] for rank r) and returns what arrived, in rank order.
+// With a neighbourhood (a distributed-graph communicator whose sources = destinations = `peers`,
+// increasing) only the peers exchange (MPI_Neighbor_alltoall(v)); out[r] must be empty for every
+// other rank. Without one (graph == MPI_COMM_NULL) every rank exchanges with every rank.
 template <typename T>
-std::vector<T> exchange(MPI_Comm comm, const std::vector<std::vector<T>>& out,
-                        std::vector<int>* arrived_counts, std::int64_t* bytes,
-                        std::int64_t* messages) {
+std::vector<T> exchange(MPI_Comm comm, MPI_Comm graph, const std::vector<int>& peers,
+                        const std::vector<std::vector<T>>& out, std::vector<int>* arrived_counts,
+                        std::int64_t* bytes, std::int64_t* messages) {
   const int size = static_cast<int>(out.size());
-  std::vector<int> send_counts(size), recv_counts(size), send_displs(size), recv_displs(size);
-  for (int r = 0; r < size; ++r) send_counts[r] = static_cast<int>(out[r].size() * sizeof(T));
-  check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm),
-            "MPI_Alltoall(counts)");
+  std::vector<int> ranks;
+  if (graph == MPI_COMM_NULL) {
+    ranks.resize(size);
+    for (int r = 0; r < size; ++r) ranks[r] = r;
+  } else {
+    ranks = peers;
+  }
+  const int n = static_cast<int>(ranks.size());
+  std::vector<int> send_counts(n), recv_counts(n), send_displs(n), recv_displs(n);
+  std::size_t total_out = 0;
+  for (int k = 0; k < n; ++k) send_counts[k] = static_cast<int>(out[ranks[k]].size() * sizeof(T));
+  for (const auto& o : out) total_out += o.size() * sizeof(T);
+  if (graph == MPI_COMM_NULL) {
+    check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm),
+              "MPI_Alltoall(counts)");
+  } else {
+    check_mpi(MPI_Neighbor_alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT,
+                                    graph),
+              "MPI_Neighbor_alltoall(counts)");
+  }
   std::vector<char> send_buf, recv_buf;
   int total_send = 0, total_recv = 0;
-  for (int r = 0; r < size; ++r) {
-    send_displs[r] = total_send;
-    recv_displs[r] = total_recv;
-    total_send += send_counts[r];
-    total_recv += recv_counts[r];
-    if (send_counts[r] > 0) ++*messages;
+  for (int k = 0; k < n; ++k) {
+    send_displs[k] = total_send;
+    recv_displs[k] = total_recv;
+    total_send += send_counts[k];
+    total_recv += recv_counts[k];
+    if (send_counts[k] > 0) ++*messages;
   }
+  DEM_CHECK(static_cast<std::size_t>(total_send) == total_out,
+            "halo exchange: data for a rank outside the neighbourhood");
   *bytes += total_send;
   send_buf.resize(total_send);
   recv_buf.resize(total_recv);
-  for (int r = 0; r < size; ++r)
-    if (!out[r].empty())
-      std::memcpy(send_buf.data() + send_displs[r], static_cast<const void*>(out[r].data()),
-                  send_counts[r]);
-  check_mpi(MPI_Alltoallv(send_buf.data(), send_counts.data(), send_displs.data(), MPI_BYTE,
-                          recv_buf.data(), recv_counts.data(), recv_displs.data(), MPI_BYTE, comm),
-            "MPI_Alltoallv");
+  for (int k = 0; k < n; ++k)
+    if (send_counts[k] > 0)
+      std::memcpy(send_buf.data() + send_displs[k],
+                  static_cast<const void*>(out[ranks[k]].data()), send_counts[k]);
+  if (graph == MPI_COMM_NULL) {
+    check_mpi(MPI_Alltoallv(send_buf.data(), send_counts.data(), send_displs.data(), MPI_BYTE,
+                            recv_buf.data(), recv_counts.data(), recv_displs.data(), MPI_BYTE,
+                            comm),
+              "MPI_Alltoallv");
+  } else {
+    check_mpi(MPI_Neighbor_alltoallv(send_buf.data(), send_counts.data(), send_displs.data(),
+                                     MPI_BYTE, recv_buf.data(), recv_counts.data(),
+                                     recv_displs.data(), MPI_BYTE, graph),
+              "MPI_Neighbor_alltoallv");
+  }
   std::vector<T> in(total_recv / sizeof(T));
   // The records are plain data (doubles, integers, Eigen fixed-size vectors of doubles).
   if (total_recv > 0) std::memcpy(static_cast<void*>(in.data()), recv_buf.data(), total_recv);
   if (arrived_counts) {
-    arrived_counts->resize(size);
-    for (int r = 0; r < size; ++r) (*arrived_counts)[r] = recv_counts[r] / static_cast<int>(sizeof(T));
+    arrived_counts->assign(size, 0);
+    for (int k = 0; k < n; ++k)
+      (*arrived_counts)[ranks[k]] = recv_counts[k] / static_cast<int>(sizeof(T));
   }
   return in;
 }
@@ -126,21 +156,40 @@ MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach,
   check_mpi(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
   const Vec3 bs = partition_.grid().block_size;
   DEM_CHECK(bs.minCoeff() >= reach_, "blocks must be at least one interaction reach wide");
+  build_neighbourhood();
+}
+
+// Blocks are at least one reach wide, so ghosts only go to owners of adjacent blocks, and so do
+// bodies between rebuilds (they move less than the skin): those ranks form the neighbourhood.
+void MpiHalo::build_neighbourhood() {
+  if (graph_ != MPI_COMM_NULL) MPI_Comm_free(&graph_);
+  peers_ = partition_.neighbour_ranks(rank_);
+  const int n = static_cast<int>(peers_.size());
+  check_mpi(MPI_Dist_graph_create_adjacent(comm_, n, peers_.data(), MPI_UNWEIGHTED, n,
+                                           peers_.data(), MPI_UNWEIGHTED, MPI_INFO_NULL,
+                                           /*reorder=*/0, &graph_),
+            "MPI_Dist_graph_create_adjacent");
 }
 
 MpiHalo::~MpiHalo() {
   int finalized = 0;
   MPI_Finalized(&finalized);
+  if (!finalized && graph_ != MPI_COMM_NULL) MPI_Comm_free(&graph_);
   if (!finalized && comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
 }
 
 core::HaloStats MpiHalo::stats() const {
-  return {bytes_sent_, messages_sent_, rebalances_, imbalance_before_, imbalance_after_};
+  core::HaloStats s{bytes_sent_, messages_sent_, rebalances_, imbalance_before_, imbalance_after_};
+  s.ghosts = ghosts_;
+  s.neighbours = static_cast<std::int64_t>(peers_.size());
+  s.blocks = partition_.grid().count();
+  s.edge_cut = partition_.edge_cut();
+  return s;
 }
 
 // Work per rank = owned pebbles (exact integers, so the decision is the same on every rank).
-void MpiHalo::rebalance_if_needed(const core::State& s) {
-  if (rebalance_threshold_ <= 1.0 || first_migration_) return;
+bool MpiHalo::rebalance_if_needed(const core::State& s) {
+  if (rebalance_threshold_ <= 1.0 || first_migration_) return false;
   const BlockGrid& grid = partition_.grid();
   std::vector<std::int64_t> weights(grid.count(), 0);
   for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
@@ -150,17 +199,19 @@ void MpiHalo::rebalance_if_needed(const core::State& s) {
                           MPI_INT64_T, MPI_SUM, comm_),
             "MPI_Allreduce(block weights)");
   const double before = partition_.imbalance(global);
-  if (before <= rebalance_threshold_) return;
+  if (before <= rebalance_threshold_) return false;
   partition_ = BlockPartition::partition(comm_, grid, weights);
+  build_neighbourhood();
   imbalance_before_ = before;
   imbalance_after_ = partition_.imbalance(global);
   ++rebalances_;
+  return true;
 }
 
 void MpiHalo::migrate(core::State& s) {
   core::BodyStore& bd = s.bodies;
   bd.resize(bd.n_owned);  // ghosts are rebuilt by exchange_ghosts
-  rebalance_if_needed(s);
+  const bool repartitioned = rebalance_if_needed(s);
   std::vector<std::vector<BodyRecord>> out(size_);
   std::vector<core::Gid> leaving;
   std::vector<std::size_t> keep;
@@ -194,9 +245,19 @@ void MpiHalo::migrate(core::State& s) {
       if (const int r = find(h.pebble_key >> 16); r >= 0) wall_out[r].push_back(h);
   }
   first_migration_ = false;
-  const std::vector<BodyRecord> in = exchange(comm_, out, nullptr, &bytes_sent_, &messages_sent_);
-  const auto hist_in = exchange(comm_, hist_out, nullptr, &bytes_sent_, &messages_sent_);
-  const auto wall_in = exchange(comm_, wall_out, nullptr, &bytes_sent_, &messages_sent_);
+  // A body goes to a neighbour unless the blocks were re-partitioned or it jumped further than a
+  // block since the last rebuild (set by hand): then, decided together, all-to-all.
+  int far_local = repartitioned ? 1 : 0, far_any = 0;
+  for (int r = 0; r < size_ && far_local == 0; ++r)
+    if ((!out[r].empty() || !hist_out[r].empty() || !wall_out[r].empty()) &&
+        !std::binary_search(peers_.begin(), peers_.end(), r))
+      far_local = 1;
+  check_mpi(MPI_Allreduce(&far_local, &far_any, 1, MPI_INT, MPI_MAX, comm_),
+            "MPI_Allreduce(migration route)");
+  const MPI_Comm graph = far_any != 0 ? MPI_COMM_NULL : graph_;
+  const auto in = exchange(comm_, graph, peers_, out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto hist_in = exchange(comm_, graph, peers_, hist_out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto wall_in = exchange(comm_, graph, peers_, wall_out, nullptr, &bytes_sent_, &messages_sent_);
   std::vector<std::size_t> order = keep;
   bd.permute(order);  // keeps the staying bodies, in their order
   const std::size_t n_keep = bd.size();
@@ -226,11 +287,12 @@ void MpiHalo::exchange_ghosts(core::State& s) {
     consider(home);
     grid.for_each_neighbour(home, consider);
   }
-  const std::vector<BodyRecord> in = exchange(comm_, out, &import_counts_, &bytes_sent_, &messages_sent_);
+  const auto in = exchange(comm_, graph_, peers_, out, &import_counts_, &bytes_sent_, &messages_sent_);
   const std::size_t n_owned = bd.n_owned;
   bd.resize(n_owned + in.size());
   for (std::size_t k = 0; k < in.size(); ++k) unpack(bd, n_owned + k, in[k]);
   bd.n_owned = n_owned;
+  ghosts_ = static_cast<std::int64_t>(in.size());
 }
 
 void MpiHalo::update_ghosts(core::State& s) {
@@ -245,7 +307,7 @@ void MpiHalo::update_ghosts(core::State& s) {
       out[r].push_back(g);
     }
   }
-  const std::vector<GhostState> in = exchange(comm_, out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto in = exchange(comm_, graph_, peers_, out, nullptr, &bytes_sent_, &messages_sent_);
   DEM_CHECK(in.size() == bd.n_ghost(), "ghost update of ", in.size(), " bodies for ",
             bd.n_ghost(), " ghosts");
   for (std::size_t k = 0; k < in.size(); ++k) {
@@ -266,7 +328,7 @@ double interaction_reach(const core::State& s, core::Collectives& col) {
 }
 
 BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double reach,
-                                 int slab_axis) {
+                                 InitialSplit split) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -278,7 +340,9 @@ BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double rea
   const Vec3 margin = Vec3::Constant(reach);
   BlockGridRequest request{lo - margin, hi + margin, reach, size};
   const BlockGrid grid = make_block_grid(request);
-  if (slab_axis >= 0) return BlockPartition::slabs(size, grid, slab_axis);
+  if (split.kind == InitialSplit::Kind::slabs)
+    return BlockPartition::slabs(size, grid, split.slab_axis);
+  if (split.kind == InitialSplit::Kind::bricks) return BlockPartition::bricks(size, grid);
   std::vector<std::int64_t> weights(grid.count(), 0);
   if (rank == 0)  // every rank holds all bodies: count them once
     for (std::size_t b = 0; b < s.bodies.size(); ++b)

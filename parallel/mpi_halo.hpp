@@ -7,7 +7,10 @@
 //                      (new send lists); ghosts are appended after the owned bodies.
 //   update_ghosts():   forward update of ghost pose and velocities along the same send lists.
 // Terms as Cabana's Halo: "export" = owned bodies sent, "import" = ghosts received. Messages use
-// a duplicated communicator. Counts go first (MPI_Alltoall), then the data (MPI_Alltoallv).
+// a duplicated communicator and, between neighbours (the owners of adjacent blocks), a
+// distributed-graph communicator: counts go first, then the data (MPI_Neighbor_alltoall(v)), so a
+// rank talks to its few neighbours whatever the rank count. Only the migration right after a
+// re-partition, when a body may go anywhere, is all-to-all.
 #pragma once
 #include <mpi.h>
 
@@ -41,7 +44,10 @@ class MpiHalo final : public core::Halo {
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, size_ = 1;
   BlockPartition partition_;
-  void rebalance_if_needed(const core::State& state);
+  bool rebalance_if_needed(const core::State& state);  // true when it re-partitioned
+  void build_neighbourhood();
+  MPI_Comm graph_ = MPI_COMM_NULL;  // neighbours only
+  std::vector<int> peers_;          // neighbour ranks, increasing
 
   double reach_;
   double rebalance_threshold_;
@@ -50,16 +56,25 @@ class MpiHalo final : public core::Halo {
   double imbalance_before_ = 1.0, imbalance_after_ = 1.0;
   std::vector<std::vector<int>> export_lists_;  // per rank: owned body indices sent as ghosts
   std::vector<int> import_counts_;              // per rank: ghosts received
-  std::int64_t bytes_sent_ = 0, messages_sent_ = 0;
+  std::int64_t bytes_sent_ = 0, messages_sent_ = 0, ghosts_ = 0;
 };
 
-// The block grid and METIS partition for a state whose bodies every rank holds (just generated):
-// the box is the bodies' bounding box grown by a margin, blocks at least `reach` wide, vertex
-// weights the pebbles per block.
-// slab_axis >= 0 forces a slab split along that axis instead of METIS (partition-independence
-// tests).
+// How the first partition is made: METIS on the pebble counts (the default), or a fixed split
+// ignoring the work: slabs along an axis (partition-independence tests), a brick grid (the
+// baseline of bench/comm).
+struct InitialSplit {
+  enum class Kind { metis, slabs, bricks } kind = Kind::metis;
+  int slab_axis = 2;
+  static InitialSplit metis() { return {}; }
+  static InitialSplit slabs(int axis) { return {Kind::slabs, axis}; }
+  static InitialSplit bricks() { return {Kind::bricks, 2}; }
+};
+
+// The block grid and the first partition for a state whose bodies every rank holds (just
+// generated): the box is the bodies' bounding box grown by a margin, blocks at least `reach`
+// wide, vertex weights the pebbles per block.
 BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach,
-                                 int slab_axis = -1);
+                                 InitialSplit split = InitialSplit::metis());
 // 2 x largest body bounding radius + skin, the same on every rank.
 double interaction_reach(const core::State& state, core::Collectives& collectives);
 

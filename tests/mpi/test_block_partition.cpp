@@ -170,6 +170,32 @@ TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by
   }
 }
 
+TEST_CASE("a brick grid splits each axis evenly with the least cut area; edge cut counts "
+          "split neighbour pairs",
+          "[mpi][partition]") {
+  // Not collective: the same on every rank count. 12 ranks on 12x6x4 unit blocks (box 12 x 6 x
+  // 4): 3x2x2 cuts 2*24 + 1*48 + 1*72 = 168, as 6x2x1 and 4x3x1 do; 12x1x1 264. The first of
+  // the least (px increasing) is 3x2x2: 4 x 3 x 2 blocks each.
+  BlockGrid grid = unit_grid(12, 6, 4);
+  grid.block_size = Vec3::Ones();
+  const BlockPartition bricks = BlockPartition::bricks(12, grid);
+  CHECK(bricks.method() == BlockPartition::Method::bricks);
+  for (int r = 0; r < 12; ++r) {
+    const std::vector<int> blocks = bricks.blocks_of(r);
+    REQUIRE(blocks.size() == 4u * 3u * 2u);
+    const auto c0 = grid.cell(blocks.front()), c1 = grid.cell(blocks.back());
+    CHECK(c1[0] - c0[0] == 3);
+    CHECK(c1[1] - c0[1] == 2);
+    CHECK(c1[2] - c0[2] == 1);
+  }
+  // Two slabs of a 4x3x2 grid cut between i = 1 and i = 2: pairs (j, j') and (k, k') adjacent:
+  // (2 + 3 + 2) * (2 + 2) = 28.
+  CHECK(BlockPartition::slabs(2, unit_grid(4, 3, 2), 0).edge_cut() == 28);
+  CHECK(BlockPartition::slabs(1, unit_grid(4, 3, 2), 0).edge_cut() == 0);
+  CHECK_THROWS_WITH(BlockPartition::bricks(7, unit_grid(2, 2, 2)),
+                    Catch::Contains("7 ranks but only 8 blocks in a brick grid"));
+}
+
 TEST_CASE("more ranks than blocks is a clear error on every rank", "[mpi][partition]") {
   const int size = world_size();
   DYNAMIC_SECTION("on " << size << " ranks") {

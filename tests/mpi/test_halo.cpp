@@ -557,6 +557,17 @@ void check_histories(core::State& s, const BlockPartition& old_partition,
   if (world_size() > 1) CHECK(total > 0);
 }
 
+// slab_axis 0..2: slabs; -1: METIS; 3: a brick grid.
+par::InitialSplit split_of(int slab_axis) {
+  if (slab_axis < 0) return par::InitialSplit::metis();
+  return slab_axis < 3 ? par::InitialSplit::slabs(slab_axis) : par::InitialSplit::bricks();
+}
+
+std::string split_name(int slab_axis) {
+  if (slab_axis < 0) return "METIS";
+  return slab_axis < 3 ? "slabs along " + std::to_string(slab_axis) : std::string("bricks");
+}
+
 // The migration, ghost and update scenario on one partition (every check collective).
 // rebalance: the halo's threshold (0: never; the corner epoch is far above any threshold).
 void run_migration_scenario(int slab_axis, double rebalance) {
@@ -568,7 +579,7 @@ void run_migration_scenario(int slab_axis, double rebalance) {
   double r_max = 0.0;
   for (Gid g = 1; g <= n; ++g) r_max = std::max(r_max, radius_of(g));
   CHECK(reach == 2.0 * r_max + kSkin);
-  par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, slab_axis),
+  par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(slab_axis)),
                     reach, rebalance);
   int owners_seen = 0;  // over all epochs: how often a rank owned nothing
   for (int epoch = 0; epoch < kEpochs; ++epoch) {
@@ -733,10 +744,9 @@ TEST_CASE(
     int slab_axis;
     double rebalance;
   };
-  for (const Variant v : {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{2, 0.0}, Variant{-1, 1.2}}) {
-    DYNAMIC_SECTION("on " << world_size() << " ranks, "
-                          << (v.slab_axis < 0 ? std::string("METIS")
-                                              : "slabs along " + std::to_string(v.slab_axis))
+  for (const Variant v : {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{2, 0.0}, Variant{3, 0.0},
+                          Variant{-1, 1.2}}) {
+    DYNAMIC_SECTION("on " << world_size() << " ranks, " << split_name(v.slab_axis)
                           << (v.rebalance > 0.0 ? ", rebalancing" : "")) {
       run_migration_scenario(v.slab_axis, v.rebalance);
     }
@@ -763,16 +773,15 @@ TEST_CASE(
     double rebalance;
   };
   for (const Variant v :
-       {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{1, 0.0}, Variant{-1, 1.1}, Variant{2, 1.1}}) {
-    DYNAMIC_SECTION("on " << world_size() << " ranks, "
-                          << (v.slab_axis < 0 ? std::string("METIS")
-                                              : "slabs along " + std::to_string(v.slab_axis))
+       {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{1, 0.0}, Variant{3, 0.0}, Variant{-1, 1.1},
+        Variant{2, 1.1}}) {
+    DYNAMIC_SECTION("on " << world_size() << " ranks, " << split_name(v.slab_axis)
                           << (v.rebalance > 0.0 ? ", rebalancing" : "")) {
       core::State s = make_gas(kGas, true, false);
       par::MpiCollectives col(MPI_COMM_WORLD);
       const double reach = par::interaction_reach(s, col);
       par::MpiHalo halo(MPI_COMM_WORLD,
-                        par::initial_partition(MPI_COMM_WORLD, s, reach, v.slab_axis), reach,
+                        par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(v.slab_axis)), reach,
                         v.rebalance);
       core::rebuild(s, halo, col);
       const std::vector<int> owner_start = owners(s, n);
