@@ -110,8 +110,23 @@ std::vector<core::Material> stage_materials(const io::CaseConfig& c, const io::S
   return materials;
 }
 
-core::State build_state(const io::CaseConfig& c) {
+int template_id(const core::State& s, const std::string& name) {
+  for (std::size_t k = 0; k < s.templates.size(); ++k)
+    if (s.templates[k].name == name) return static_cast<int>(k);
+  throw core::InvariantError(str("no template '", name, "'"));
+}
+
+core::ClumpMatch clump_match(const io::ClumpReplacement& r) {
+  return r.match == "bounding_radius" ? core::ClumpMatch::bounding_radius : core::ClumpMatch::volume;
+}
+
+core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* reports) {
   core::State s;
+  for (const io::TemplateConfig& tc : c.templates) {
+    TemplateReport report;
+    s.templates.push_back(build_template(tc, &report));
+    if (reports) reports->push_back(report);
+  }
   s.materials = c.materials;
   s.pair_overrides = c.pairs;
   s.laws.build(s.materials, s.pair_overrides);
@@ -133,6 +148,12 @@ core::State build_state(const io::CaseConfig& c) {
         s.bodies.v[b][c] += g.velocity_spread *
             (2.0 * core::counter_uniform(g.seed, core::kPurposeVelocity, s.bodies.gid[b], c) - 1.0);
       s.bodies.dof[b] = g.fixed_dofs;
+    }
+    if (!g.clump.template_name.empty()) {
+      s.bodies.n_owned = s.bodies.size();
+      core::replace_spheres_with_clumps(s, template_id(s, g.clump.template_name),
+                                        clump_match(g.clump), g.clump.seed,
+                                        s.bodies.size() - seeds.size());
     }
   }
   s.bodies.n_owned = s.bodies.size();

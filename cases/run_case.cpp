@@ -24,10 +24,27 @@ using core::str;
 namespace {
 
 // One rank: no halo traffic at all. More: blocks partitioned by METIS, ghosts and migration.
+// The ghost reach must hold for the whole run: spheres a stage will replace by clumps count with
+// the bounding radius they will have.
+double planned_reach(const io::CaseConfig& c, const core::State& s, core::Collectives& col) {
+  double growth = 0.0;  // bounding radius of the replacing clump per unit sphere radius
+  for (const io::StageConfig& stage : c.stages) {
+    if (stage.replace.template_name.empty()) continue;
+    const core::ClumpTemplate& t = s.templates[template_id(s, stage.replace.template_name)];
+    growth = std::max(growth, core::replacement_scale(t, clump_match(stage.replace), 1.0) *
+                                  t.bounding_radius);
+  }
+  double r_max = 0.0;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    if (s.bodies.tmpl[b] == core::kSphereTemplate) r_max = std::max(r_max, s.bodies.scale[b]);
+  return std::max(par::interaction_reach(s, col), 2.0 * col.max(r_max * growth) + s.skin);
+}
+
 std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
-                                      const core::State& state, const io::DecompositionConfig& d) {
+                                      const io::CaseConfig& c, const core::State& state) {
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
-  const double reach = par::interaction_reach(state, col);
+  const io::DecompositionConfig& d = c.decomposition;
+  const double reach = planned_reach(c, state, col);
   par::InitialSplit split = par::InitialSplit::metis();
   if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
   if (d.method == "bricks") split = par::InitialSplit::bricks();
@@ -47,15 +64,16 @@ struct Prepared {
   io::CaseConfig config;
   core::State state;
   std::unique_ptr<core::Halo> halo;
+  std::vector<TemplateReport> templates;
 };
 
 Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
   if (!o.out_dir.empty() && std::filesystem::exists(o.out_dir) &&
       !std::filesystem::is_directory(o.out_dir))
     throw InputError(str("--out ", o.out_dir, ": exists and is not a directory"));
-  Prepared p{io::read_case_config(o.config_path, o.overrides), {}, nullptr};
-  p.state = build_state(p.config);
-  p.halo = make_halo(comm, col, p.state, p.config.decomposition);
+  Prepared p{io::read_case_config(o.config_path, o.overrides), {}, nullptr, {}};
+  p.state = build_state(p.config, &p.templates);
+  p.halo = make_halo(comm, col, p.config, p.state);
   core::rebuild(p.state, *p.halo, col);
   if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
     throw InputError(str(p.config.dt_where, ": key 'numerics.dt' = ", p.config.dt,
@@ -73,7 +91,9 @@ void check_case(const RunOptions& o, MPI_Comm comm) {
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   if (col.rank() == 0) {
     std::printf("%s: valid\n", o.config_path.c_str());
-    std::printf("%s\n", resolved_parameters(p.config, p.state, bodies).dump(2).c_str());
+    nlohmann::json j = resolved_parameters(p.config, p.state, bodies);
+    j["templates"] = templates_json(p.templates);
+    std::printf("%s\n", j.dump(2).c_str());
   }
 }
 
@@ -103,6 +123,12 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
     std::printf("case %s: %lld bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
                 p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
+  if (run.verbose)
+    for (const TemplateReport& r : p.templates)
+      std::printf("template %s (%s): %d pebbles, union/mass volume %.4f, max surface deviation "
+                  "%.3g of the equivalent radius, built in %.2f s\n",
+                  r.name.c_str(), r.source.c_str(), r.pebbles, r.union_volume / r.mass_volume,
+                  r.max_surface_deviation_relative, r.seconds);
   write_snapshot(run);
   std::vector<StageResult> results;
   for (const io::StageConfig& stage : p.config.stages) {
@@ -119,8 +145,9 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   struct rusage usage {};
   getrusage(RUSAGE_SELF, &usage);
   const std::int64_t rss_kb = col.sum(usage.ru_maxrss);
-  const nlohmann::json summary =
+  nlohmann::json summary =
       make_summary(p.config, p.state, results, timers, col, wall_seconds, rss_kb, halo.stats());
+  summary["templates"] = templates_json(p.templates);
   if (root) {
     io::write_json_atomically(out / "summary.json", summary);
     if (run.verbose) print_timer_table(summary);

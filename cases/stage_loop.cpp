@@ -24,6 +24,9 @@ void apply_stage(RunContext& run, const io::StageConfig& stage) {
     s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second
                                                             : run.config.walls[w].velocity;
   }
+  if (!stage.replace.template_name.empty())
+    core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),
+                                      clump_match(stage.replace), stage.replace.seed);
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
   // No wall is force-controlled yet: reactions are reduced only for output (series, summary).
   s.wall_reactions_every_step = false;

@@ -113,6 +113,24 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
   return j;
 }
 
+json templates_json(const std::vector<TemplateReport>& templates) {
+  json out = json::array();
+  for (const TemplateReport& r : templates) {
+    json j = {{"name", r.name}, {"source", r.source}, {"mass_from", r.mass_from},
+              {"pebbles", r.pebbles}, {"mass_volume", r.mass_volume},
+              {"union_volume", r.union_volume}, {"principal_inertia", vec(r.principal_inertia)},
+              {"bounding_radius", r.bounding_radius}};
+    if (r.mesh_volume > 0.0) {
+      j["mesh_volume"] = r.mesh_volume;
+      j["union_over_mesh_volume"] = r.union_volume / r.mesh_volume;
+      j["max_surface_deviation"] = r.max_surface_deviation;
+      j["max_surface_deviation_relative"] = r.max_surface_deviation_relative;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 void print_timer_table(const json& summary) {
   std::printf("%-14s %10s %10s %10s\n", "stage", "min s", "avg s", "max s");
   for (const auto& [name, t] : summary["timers"].items())

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cases/stage_loop.hpp"
+#include "cases/template_builder.hpp"
 
 namespace dem::cases {
 
@@ -17,5 +18,7 @@ nlohmann::json make_summary(const io::CaseConfig& config, const core::State& sta
                             double wall_seconds, std::int64_t peak_rss_kb,
                             const core::HaloStats& halo);
 void print_timer_table(const nlohmann::json& summary);
+// The [[templates]] of the case: pebbles, volumes (mass, union, mesh), fit, inertia (unit density).
+nlohmann::json templates_json(const std::vector<TemplateReport>& templates);
 
 }  // namespace dem::cases

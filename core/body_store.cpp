@@ -17,6 +17,7 @@ void BodyStore::resize(std::size_t n) {
   q.resize(n, Quat::Identity());
   v.resize(n, Vec3::Zero());
   w.resize(n, Vec3::Zero());
+  angmom.resize(n, Vec3::Zero());
   f.resize(n, Vec3::Zero());
   t.resize(n, Vec3::Zero());
   mass.resize(n);
@@ -47,6 +48,7 @@ void BodyStore::permute(const std::vector<std::size_t>& order) {
   permute_one(q, order);
   permute_one(v, order);
   permute_one(w, order);
+  permute_one(angmom, order);
   permute_one(f, order);
   permute_one(t, order);
   permute_one(mass, order);

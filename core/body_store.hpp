@@ -24,6 +24,10 @@ struct BodyStore {
   std::vector<Quat> q;       // orientation, body (principal) frame -> world
   std::vector<Vec3> v;       // v^{n-1/2}
   std::vector<Vec3> w;       // omega^{n-1/2}, world frame
+  // Angular momentum L^{n-1/2} about the centre of mass, world frame: the state of the rotation
+  // of a clump (MODELS.md c.3); its w follows from it. Spheres (isotropic inertia) integrate w
+  // directly and leave angmom unused. Whoever sets w of a clump calls sync_angular_momentum.
+  std::vector<Vec3> angmom;
   std::vector<Vec3> f;       // resultant force of the current step (after gather, before damping)
   std::vector<Vec3> t;       // resultant moment about the centre of mass
   std::vector<double> mass;

@@ -16,4 +16,9 @@ ClumpTemplate sphere_template() {
   return t;
 }
 
+BodyMass body_mass(const ClumpTemplate& t, double density, double scale) {
+  const double s3 = scale * scale * scale;
+  return {density * s3 * t.volume, density * s3 * scale * scale * t.inertia};
+}
+
 }  // namespace dem::core

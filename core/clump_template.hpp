@@ -24,4 +24,11 @@ inline constexpr int kSphereTemplate = 0;
 
 ClumpTemplate sphere_template();
 
+// Mass rho s^3 V and principal inertia rho s^5 I_unit of a body made from t (MODELS.md c.1).
+struct BodyMass {
+  double mass;
+  Vec3 inertia;
+};
+BodyMass body_mass(const ClumpTemplate& t, double density, double scale);
+
 }  // namespace dem::core

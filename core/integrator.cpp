@@ -5,8 +5,52 @@
 namespace dem::core {
 
 namespace {
-inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// PFC local damping of one component (MODELS.md a.5), sign(0) = 0 without branches.
+inline double damped(double f, double v, double alpha) {
+  return f - alpha * std::fabs(f) * ((v > 0.0) - (v < 0.0));
+}
+
+inline Quat normalised(const Quat& q) {
+  Quat out = q;
+  out.coeffs() *= 1.0 / std::sqrt(q.squaredNorm());
+  return out;
+}
+
+// Rotation of a clump by the angular-momentum leapfrog (header comment; MODELS.md c.3).
+void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, double dt_prev,
+                  double dt_v) {
+  const Vec3& inertia = bd.inertia[b];
+  const std::uint8_t dof = bd.dof[b];
+  const Quat q = bd.q[b];
+  const Vec3 l_now = bd.angmom[b] + 0.5 * dt_prev * moment;
+  const Vec3 w_now = apply_world_inverse_inertia(q, inertia, l_now);
+  const Quat q_half = normalised(rotation_quaternion(0.5 * dt * w_now) * q);
+  Vec3 l_next = bd.angmom[b] + dt_v * moment;
+  Vec3 w_next = apply_world_inverse_inertia(q_half, inertia, l_next);
+  if (dof & kFixRotation) {
+    for (int c = 0; c < 3; ++c)
+      if (dof & (kFixWx << c)) w_next[c] = bd.w[b][c];
+    l_next = apply_world_inertia(q_half, inertia, w_next);
+  }
+  bd.angmom[b] = l_next;
+  bd.w[b] = w_next;
+  bd.q[b] = normalised(rotation_quaternion(dt * w_next) * q);
+}
+
 }  // namespace
+
+Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v) {
+  return q * principal.cwiseProduct(q.conjugate() * v);
+}
+
+Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v) {
+  return q * (q.conjugate() * v).cwiseQuotient(principal);
+}
+
+void sync_angular_momentum(BodyStore& bd, std::size_t b) {
+  bd.angmom[b] = apply_world_inertia(bd.q[b], bd.inertia[b], bd.w[b]);
+}
 
 void integrate(State& s) {
   BodyStore& bd = s.bodies;
@@ -20,23 +64,23 @@ void integrate(State& s) {
     const double alpha = alpha_of[bd.material[b]];
     const std::uint8_t dof = bd.dof[b];
     const double kick = dt_v / bd.mass[b];
-    DEM_ASSERT(bd.tmpl[b] == kSphereTemplate);
-    const double spin_kick = dt_v / bd.inertia[b][0];
     Vec3& v = bd.v[b];
     Vec3& w = bd.w[b];
-    for (int c = 0; c < 3; ++c) {
-      // sign(0) = 0 (MODELS.md a.5), written without branches on the sign.
-      const double f = bd.f[b][c] - alpha * std::fabs(bd.f[b][c]) * ((v[c] > 0.0) - (v[c] < 0.0));
-      const double m = bd.t[b][c] - alpha * std::fabs(bd.t[b][c]) * ((w[c] > 0.0) - (w[c] < 0.0));
-      if (!(dof & (kFixVx << c))) v[c] += kick * f;
-      if (!(dof & (kFixWx << c))) w[c] += spin_kick * m;
-    }
+    for (int c = 0; c < 3; ++c)
+      if (!(dof & (kFixVx << c))) v[c] += kick * damped(bd.f[b][c], v[c], alpha);
     bd.x[b] += dt * v;
-    if (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0) {
-      Quat q = rotation_quaternion(dt * w) * bd.q[b];
-      q.coeffs() *= 1.0 / std::sqrt(q.squaredNorm());
-      bd.q[b] = q;
+    // Local damping of the moment uses omega^{n-1/2} componentwise, world frame, as PFC.
+    const Vec3 moment(damped(bd.t[b][0], w[0], alpha), damped(bd.t[b][1], w[1], alpha),
+                      damped(bd.t[b][2], w[2], alpha));
+    if (bd.tmpl[b] != kSphereTemplate) {
+      rotate_clump(bd, b, moment, dt, s.dt_prev, dt_v);
+      continue;
     }
+    const double spin_kick = dt_v / bd.inertia[b][0];
+    for (int c = 0; c < 3; ++c)
+      if (!(dof & (kFixWx << c))) w[c] += spin_kick * moment[c];
+    if (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0)
+      bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
   }
 }
 

@@ -5,7 +5,12 @@
 //   v^{n+1/2} = v^{n-1/2} + (dt_{n-1} + dt_n)/2 * (F^n + F_d) / m,   x^{n+1} = x^n + dt_n v^{n+1/2}
 //   F_d,i = -alpha |F_i| sign(v_i^{n-1/2})  (and likewise for each moment component)
 // Rotation of spheres (isotropic inertia): omega += dt_v M / I, q^{n+1} = exp(dt omega / 2) q^n.
-// Clumps with a full inertia tensor are integrated by the clump issue's scheme (DESIGN.md).
+// Rotation of clumps (full inertia, principal frame): the angular-momentum leapfrog of MODELS.md
+// c.3 (Fincham): L^n = L^{n-1/2} + dt_{n-1}/2 M, omega^n = A I^-1 A^T L^n,
+// q^{n+1/2} = exp(dt/4 omega^n) q^n, L^{n+1/2} = L^{n-1/2} + dt_v M,
+// omega^{n+1/2} = A(q^{n+1/2}) I^-1 A^T L^{n+1/2}, q^{n+1} = exp(dt/2 omega^{n+1/2}) q^n. It
+// keeps L exactly without torque and needs no gyroscopic term; fixed rotation components hold
+// omega and L follows.
 #pragma once
 #include <cmath>
 
@@ -14,6 +19,14 @@
 namespace dem::core {
 
 void integrate(State& state);
+
+// A diag(I) A^T v and A diag(1/I) A^T v: world-frame inertia (or its inverse) of a body with
+// principal moments I and orientation q (body -> world) applied to v.
+Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
+Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
+// angmom[b] = I_world w[b]: call after setting w of a body by hand.
+void sync_angular_momentum(BodyStore& bodies, std::size_t b);
+
 // Rotation quaternion of the rotation vector theta (|theta| = angle): [cos(a/2), sin(a/2) e].
 inline Quat rotation_quaternion(const Vec3& theta) {
   const double a2 = theta.squaredNorm();  // angle^2
@@ -31,6 +44,5 @@ inline Quat rotation_quaternion(const Vec3& theta) {
   }
   return Quat(c, s_over_a * theta.x(), s_over_a * theta.y(), s_over_a * theta.z());
 }
-
 
 }  // namespace dem::core

@@ -31,6 +31,36 @@ struct WallConfig {
   std::string where;  // FILE:LINE of the [[walls]] entry, for messages of the case builder
 };
 
+// A clump template (docs/CONFIG.md [[templates]]): pebbles given, or bubble-packed into a mesh
+// file or into a generated angular particle; mass properties from the mesh or the pebble union.
+struct TemplateConfig {
+  std::string name;
+  std::string source;  // pebbles | mesh | angular
+  std::vector<core::Vec3> pebble_pos;  // source = pebbles (template units)
+  std::vector<double> pebble_radius;
+  std::string mesh_file;  // source = mesh (resolved path)
+  double mesh_scale = 1.0;
+  // source = angular: generator parameters (core/particle_shape.hpp)
+  double elongation = 1.4, flatness = 1.3, cut_depth = 0.25;
+  int facets = 14, subdivisions = 3;
+  std::uint64_t shape_seed = 1;
+  // bubble pack (mesh, angular)
+  double distance_deg = 150.0, ratio = 0.3;
+  int max_pebbles = 0;
+  std::string mass_from;  // mesh | pebbles
+  bool density_scaling = false;  // mass_from = pebbles: scale to the mesh volume's mass
+  std::string where;
+};
+
+// Spheres turned into clumps (MODELS.md c; the paper's replacement): each sphere becomes a clump
+// of the template, centred on it, at a random orientation (counter-based: rank-independent),
+// scaled to the sphere's volume or to its radius as bounding radius.
+struct ClumpReplacement {
+  std::string template_name;  // empty: none
+  std::string match = "volume";  // volume | bounding_radius
+  std::uint64_t seed = 1;
+};
+
 struct BodyGroupConfig {
   std::string type;  // lattice | random | file
   std::string material;
@@ -43,6 +73,7 @@ struct BodyGroupConfig {
   core::Vec3 velocity = core::Vec3::Zero();
   double velocity_spread = 0.0;  // each component + uniform(-spread, spread), m/s
   std::uint8_t fixed_dofs = 0;
+  ClumpReplacement clump;  // generate clumps in place of the spheres
   std::string where;  // FILE:LINE of the [[bodies]] entry
 };
 
@@ -58,6 +89,7 @@ struct StageConfig {
   std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
   std::map<std::string, core::Vec3> wall_velocities;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
+  ClumpReplacement replace;  // at the start of the stage, every sphere becomes a clump
 };
 
 struct OutputConfig {
@@ -87,6 +119,7 @@ struct CaseConfig {
   std::vector<core::Material> materials;
   std::vector<core::PairOverride> pairs;
   std::vector<WallConfig> walls;
+  std::vector<TemplateConfig> templates;
   std::vector<BodyGroupConfig> bodies;
   std::vector<StageConfig> stages;
   OutputConfig output;

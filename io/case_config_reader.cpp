@@ -129,6 +129,8 @@ std::string resolve_relative(const std::string& config_file, const std::string& 
 
 void read_walls(const TomlTable& root, CaseConfig& c);
 void require_contact_pairs(const CaseConfig& c);
+void read_templates(const TomlTable& root, CaseConfig& c);
+ClumpReplacement read_replacement(const TomlTable& t, const std::string& key, const CaseConfig& c);
 void read_bodies(const TomlTable& root, CaseConfig& c);
 void read_stages(const TomlTable& root, CaseConfig& c);
 
@@ -196,6 +198,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     t.finish();
   }
   read_walls(top, c);
+  read_templates(top, c);
   read_bodies(top, c);
   require_contact_pairs(c);
   read_stages(top, c);
@@ -293,6 +296,84 @@ void require_contact_pairs(const CaseConfig& c) {
     }
 }
 
+void read_templates(const TomlTable& top, CaseConfig& c) {
+  for (const TomlTable& t : top.array_of_tables("templates")) {
+    TemplateConfig m;
+    m.where = t.location() + ": " + t.path();
+    m.name = t.string("name");
+    t.require(m.name != "sphere", "name", "\"sphere\" is the built-in one-pebble template");
+    for (const TemplateConfig& o : c.templates)
+      if (o.name == m.name) t.fail("name", "a template of this name is already defined");
+    m.source = t.string("source");
+    if (m.source == "pebbles") {
+      for (const auto& row : t.number_rows("pebbles", 4)) {
+        m.pebble_pos.emplace_back(row[0], row[1], row[2]);
+        m.pebble_radius.push_back(row[3]);
+        t.require(std::isfinite(row[0]) && std::isfinite(row[1]) && std::isfinite(row[2]) &&
+                      row[3] > 0.0 && std::isfinite(row[3]),
+                  "pebbles", "rows must be [x, y, z, radius] with radius > 0");
+      }
+    } else if (m.source == "mesh" || m.source == "angular") {
+      if (m.source == "mesh") {
+        m.mesh_file = resolve_relative(c.file, t.string("file"));
+        m.mesh_scale = t.number("scale", 1.0);
+        t.require(m.mesh_scale > 0.0, "scale", "must be > 0 (mesh units to template units)");
+      } else {
+        m.elongation = t.number("elongation", m.elongation);
+        t.require(m.elongation >= 1.0 && m.elongation <= 5.0, "elongation", "must be in [1, 5] (L / I)");
+        m.flatness = t.number("flatness", m.flatness);
+        t.require(m.flatness >= 1.0 && m.flatness <= 5.0, "flatness", "must be in [1, 5] (I / S)");
+        m.facets = static_cast<int>(t.integer("facets", m.facets));
+        t.require(m.facets >= 0 && m.facets <= 200, "facets", "must be in [0, 200] (cut planes)");
+        m.cut_depth = t.number("cut_depth", m.cut_depth);
+        t.require(m.cut_depth >= 0.0 && m.cut_depth < 1.0, "cut_depth", "must be in [0, 1)");
+        m.subdivisions = static_cast<int>(t.integer("subdivisions", m.subdivisions));
+        t.require(m.subdivisions >= 1 && m.subdivisions <= 5, "subdivisions", "must be in [1, 5]");
+        const std::int64_t seed = t.integer("shape_seed", 1);
+        t.require(seed >= 0, "shape_seed", "must be >= 0");
+        m.shape_seed = static_cast<std::uint64_t>(seed);
+      }
+      m.distance_deg = t.number("distance", m.distance_deg);
+      t.require(m.distance_deg > 0.0 && m.distance_deg < 180.0, "distance", "must be in (0, 180) degrees");
+      m.ratio = t.number("ratio", m.ratio);
+      t.require(m.ratio > 0.0 && m.ratio < 1.0, "ratio", "must be in (0, 1) (r_min / r_max)");
+      m.max_pebbles = static_cast<int>(t.integer("max_pebbles", 0));
+      t.require(m.max_pebbles >= 0 && m.max_pebbles < 60000, "max_pebbles", "must be in [0, 60000) (0: no cap)");
+    } else {
+      t.fail("source", "must be \"pebbles\", \"mesh\" or \"angular\"");
+    }
+    m.mass_from = t.string("mass_from", m.source == "pebbles" ? "pebbles" : "mesh");
+    t.require(m.mass_from == "pebbles" || (m.mass_from == "mesh" && m.source != "pebbles"),
+              "mass_from", m.source == "pebbles" ? "must be \"pebbles\" (no mesh given)"
+                                                 : "must be \"mesh\" or \"pebbles\"");
+    m.density_scaling = t.boolean("density_scaling", false);
+    t.require(!m.density_scaling || (m.mass_from == "pebbles" && m.source != "pebbles"),
+              "density_scaling", "needs mass_from = \"pebbles\" and a mesh to scale to");
+    t.finish();
+    c.templates.push_back(m);
+  }
+}
+
+// key = { template = "name", match = "volume" | "bounding_radius", seed = 1 }
+ClumpReplacement read_replacement(const TomlTable& parent, const std::string& key,
+                                  const CaseConfig& c) {
+  ClumpReplacement r;
+  const auto t = parent.table(key);
+  if (!t) parent.fail(key, "expected a table { template = \"name\", match = \"volume\" }");
+  r.template_name = t->string("template");
+  bool known = false;
+  for (const TemplateConfig& m : c.templates) known |= m.name == r.template_name;
+  t->require(known, "template", "names no [[templates]] entry");
+  r.match = t->string("match", "volume");
+  t->require(r.match == "volume" || r.match == "bounding_radius", "match",
+             "must be \"volume\" (equal volume) or \"bounding_radius\" (radius = bounding radius)");
+  const std::int64_t seed = t->integer("seed", static_cast<std::int64_t>(c.seed));
+  t->require(seed >= 0, "seed", "must be >= 0");
+  r.seed = static_cast<std::uint64_t>(seed);
+  t->finish();
+  return r;
+}
+
 void read_bodies(const TomlTable& top, CaseConfig& c) {
   for (const TomlTable& t : top.array_of_tables("bodies")) {
     BodyGroupConfig g;
@@ -310,6 +391,7 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
     t.require(g.velocity_spread >= 0.0 && std::isfinite(g.velocity_spread), "velocity_spread",
               "must be >= 0 (m/s)");
     g.fixed_dofs = read_fixed(t);
+    if (t.has("clump")) g.clump = read_replacement(t, "clump", c);
     if (g.type == "lattice" || g.type == "random") {
       g.region = read_box(t, "region");
       if (g.type == "lattice") {
@@ -370,6 +452,7 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     }
     if (t.has("gravity")) s.gravity = t.vec3("gravity");
     s.timed = t.boolean("timed", false);
+    if (t.has("replace_spheres")) s.replace = read_replacement(t, "replace_spheres", c);
     if (auto mats = t.table("materials")) {
       for (const std::string& name : mats->keys()) {
         if (core::find_material(c.materials, name) < 0) mats->fail(name, "names no [[materials]] entry");

@@ -142,6 +142,26 @@ std::vector<double> TomlTable::numbers(const std::string& key, std::size_t count
   return out;
 }
 
+std::vector<std::vector<double>> TomlTable::number_rows(const std::string& key,
+                                                        std::size_t width) const {
+  const toml::array* a = node(key).as_array();
+  const std::string expected = str("expected an array of arrays of ", width, " numbers");
+  if (!a || a->empty()) fail(key, expected);
+  std::vector<std::vector<double>> rows;
+  for (const toml::node& row : *a) {
+    const toml::array* r = row.as_array();
+    if (!r || r->size() != width) fail(key, str(expected, " (row ", rows.size() + 1, ")"));
+    std::vector<double> out;
+    for (const toml::node& e : *r) {
+      if (auto v = e.value_exact<double>()) out.push_back(*v);
+      else if (auto i = e.value_exact<std::int64_t>()) out.push_back(static_cast<double>(*i));
+      else fail(key, str(expected, " (row ", rows.size() + 1, ")"));
+    }
+    rows.push_back(std::move(out));
+  }
+  return rows;
+}
+
 core::Vec3 TomlTable::vec3(const std::string& key) const {
   const auto v = numbers(key, 3);
   const core::Vec3 out(v[0], v[1], v[2]);

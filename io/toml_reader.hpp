@@ -47,6 +47,8 @@ class TomlTable {
   core::Vec3 vec3(const std::string& key, const core::Vec3& fallback) const;
   std::vector<double> numbers(const std::string& key, std::size_t count) const;
   std::vector<std::string> strings(const std::string& key) const;
+  // [[a, b, ...], ...]: a non-empty array of rows of `width` numbers each.
+  std::vector<std::vector<double>> number_rows(const std::string& key, std::size_t width) const;
   std::optional<TomlTable> table(const std::string& key) const;
   std::vector<TomlTable> array_of_tables(const std::string& key) const;
   // A number or a string; the string branch returns nullopt and fills *text.

@@ -9,13 +9,14 @@
 namespace dem::par {
 
 using core::Vec3;
+using core::str;
 
 namespace {
 
 // Everything a body carries from rank to rank (POD, sent as bytes).
 struct BodyRecord {
   core::Gid gid;
-  double x[3], q[4], v[3], w[3], inertia[3];
+  double x[3], q[4], v[3], w[3], angmom[3], inertia[3];
   double mass, scale;
   std::int32_t tmpl, material;
   std::uint8_t dof;
@@ -34,6 +35,7 @@ BodyRecord pack(const core::BodyStore& b, std::size_t i) {
     r.x[c] = b.x[i][c];
     r.v[c] = b.v[i][c];
     r.w[c] = b.w[i][c];
+    r.angmom[c] = b.angmom[i][c];
     r.inertia[c] = b.inertia[i][c];
   }
   r.q[0] = b.q[i].w(), r.q[1] = b.q[i].x(), r.q[2] = b.q[i].y(), r.q[3] = b.q[i].z();
@@ -50,6 +52,7 @@ void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
   b.x[i] = Vec3(r.x[0], r.x[1], r.x[2]);
   b.v[i] = Vec3(r.v[0], r.v[1], r.v[2]);
   b.w[i] = Vec3(r.w[0], r.w[1], r.w[2]);
+  b.angmom[i] = Vec3(r.angmom[0], r.angmom[1], r.angmom[2]);
   b.inertia[i] = Vec3(r.inertia[0], r.inertia[1], r.inertia[2]);
   b.q[i] = core::Quat(r.q[0], r.q[1], r.q[2], r.q[3]);
   b.f[i] = Vec3::Zero();
@@ -247,14 +250,22 @@ void MpiHalo::migrate(core::State& s) {
   first_migration_ = false;
   // A body goes to a neighbour unless the blocks were re-partitioned or it jumped further than a
   // block since the last rebuild (set by hand): then, decided together, all-to-all.
-  int far_local = repartitioned ? 1 : 0, far_any = 0;
-  for (int r = 0; r < size_ && far_local == 0; ++r)
+  // [0]: a body goes beyond the neighbours; [1]: a body is too large for the ghost reach (the
+  // blocks were sized for the bodies planned at the start), found together so no rank waits.
+  int local[2] = {repartitioned ? 1 : 0, 0}, any[2] = {0, 0};
+  for (int r = 0; r < size_ && local[0] == 0; ++r)
     if ((!out[r].empty() || !hist_out[r].empty() || !wall_out[r].empty()) &&
         !std::binary_search(peers_.begin(), peers_.end(), r))
-      far_local = 1;
-  check_mpi(MPI_Allreduce(&far_local, &far_any, 1, MPI_INT, MPI_MAX, comm_),
-            "MPI_Allreduce(migration route)");
-  const MPI_Comm graph = far_any != 0 ? MPI_COMM_NULL : graph_;
+      local[0] = 1;
+  for (std::size_t b = 0; b < bd.n_owned; ++b)
+    if (2.0 * bd.scale[b] * s.templates[bd.tmpl[b]].bounding_radius + s.skin > reach_ * (1 + 1e-12))
+      local[1] = 1;
+  check_mpi(MPI_Allreduce(local, any, 2, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce(migration route)");
+  if (any[1] != 0)
+    throw core::InvariantError(str("a body's bounding radius outgrew the ghost reach ", reach_,
+                                   " m the blocks were made for (rank ", rank_,
+                                   local[1] ? " holds one)" : " holds none)"));
+  const MPI_Comm graph = any[0] != 0 ? MPI_COMM_NULL : graph_;
   const auto in = exchange(comm_, graph, peers_, out, nullptr, &bytes_sent_, &messages_sent_);
   const auto hist_in = exchange(comm_, graph, peers_, hist_out, nullptr, &bytes_sent_, &messages_sent_);
   const auto wall_in = exchange(comm_, graph, peers_, wall_out, nullptr, &bytes_sent_, &messages_sent_);

@@ -48,17 +48,22 @@ W1_LIG_20K=${W1_LIG_20K:-4000}; W1_LIG_100K=${W1_LIG_100K:-800}
 W1_DEM_20K=${W1_DEM_20K:-6000}; W1_DEM_100K=${W1_DEM_100K:-1500}
 NSET_20K=${NSET_20K:-1000}; NSET_100K=${NSET_100K:-400}
 
-# per-size settings: box side L (walls at x,y = 0 and L, floor z = 0, open top)
-size_n()    { case $1 in 20k) echo 20000;; 100k) echo 100000;; *) echo "unknown size $1" >&2; exit 2;; esac; }
-size_l()    { case $1 in 20k) echo 0.535;; 100k) echo 1.2;; esac; }
-size_nset() { case $1 in 20k) echo $NSET_20K;; 100k) echo $NSET_100K;; esac; }
-size_nrun() {   # size_nrun CODE SIZE
+# per-size settings: box sides LX x LY (walls at x = 0, LX, y = 0, LY, floor z = 0, open top).
+# w50k / w100k: the weak-scaling beds cut from the 100k bed (bench/scaling/make_weak_beds.py):
+# one half (0.6 x 1.2 m) and that half with its mirror image (1.2 x 1.2 m, twice the spheres).
+size_n()    { case $1 in 20k) echo 20000;; 100k) echo 100000;; w50k) echo 49304;; w100k) echo 98608;;
+                         *) echo "unknown size $1" >&2; exit 2;; esac; }
+size_lx()   { case $1 in 20k) echo 0.535;; 100k|w100k) echo 1.2;; w50k) echo 0.6;; esac; }
+size_ly()   { case $1 in 20k) echo 0.535;; *) echo 1.2;; esac; }
+size_nset() { case $1 in 20k) echo $NSET_20K;; *) echo $NSET_100K;; esac; }
+size_nrun() {   # size_nrun CODE SIZE (the weak beds take the 100k counts)
   case $1_$2 in
-    lammps_20k) echo $W1_LMP_20K;; lammps_100k) echo $W1_LMP_100K;;
-    liggghts_20k) echo $W1_LIG_20K;; liggghts_100k) echo $W1_LIG_100K;;
-    dem_20k) echo $W1_DEM_20K;; dem_100k) echo $W1_DEM_100K;;
+    lammps_20k) echo $W1_LMP_20K;; lammps_*) echo $W1_LMP_100K;;
+    liggghts_20k) echo $W1_LIG_20K;; liggghts_*) echo $W1_LIG_100K;;
+    dem_20k) echo $W1_DEM_20K;; dem_*) echo $W1_DEM_100K;;
   esac
 }
+bed_gz() { case $1 in w*) echo "$WORK/data/bed_$1.data.gz";; *) echo "$PEERS/data/bed_$1.data.gz";; esac; }
 
 need() { command -v "$1" >/dev/null || { echo "run_w1.sh: '$1' not found ($2)" >&2; exit 2; }; }
 [ -x /usr/bin/time ] || { echo "run_w1.sh: GNU time missing: apt-get install -y time" >&2; exit 2; }
@@ -67,9 +72,12 @@ case " $CODES " in *" liggghts "*) need liggghts "apt-get install -y liggghts";;
 [ -z "$MPIRUN" ] || need mpirun "apt-get install -y openmpi-bin"
 
 mkdir -p "$WORK/data"
-for s in $SIZES; do      # the peers read plain data files; unpack once
+for s in $SIZES; do      # the peers read plain data files; unpack once (the weak beds: cut once)
   bed="$WORK/data/bed_$s.data"
-  [ -s "$bed" ] || gzip -dc "$PEERS/data/bed_$s.data.gz" > "$bed" || exit 2
+  case $s in w*) [ -s "$WORK/data/bed_$s.data.gz" ] || {
+      python3 "$ROOT/bench/scaling/make_weak_beds.py" "$PEERS/data/bed_100k.data.gz" "$WORK/data" &&
+      gzip -kf "$WORK/data/bed_w50k.data" "$WORK/data/bed_w100k.data"; } || exit 2;; esac
+  [ -s "$bed" ] || gzip -dc "$(bed_gz $s)" > "$bed" || exit 2
 done
 
 CSV_HEADER="code,N,rep,steps,loop_seconds,particle_steps_per_s,peak_rss_kb,contacts_per_particle,ranks,nset,neigh_builds,neigh_pairs_per_particle,reported_rss_kb,load1,status,log"
@@ -98,7 +106,7 @@ run_peer() {
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
   echo "== $tag $(date +%T) load $LOAD1"
   (cd "$PEERS/$code" && $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" $exe -in in.w1 -var data "$WORK/data/bed_$s.data" \
-      -var L "$(size_l $s)" -var nset $nset -var nrun $nrun -log "$log" -screen /dev/null) \
+      -var L "$(size_lx $s)" -var LX "$(size_lx $s)" -var LY "$(size_ly $s)" -var nset $nset -var nrun $nrun -log "$log" -screen /dev/null) \
       > "$LOGDIR/$tag.out" 2>&1
   local rc=$?
   # the timed segment is the last "Loop time" line (the first one is the re-settle)
@@ -128,7 +136,10 @@ DEM_KEY_BED=${DEM_KEY_BED:-bodies.0.file}                  # path of the LAMMPS 
 DEM_KEY_SETTLE=${DEM_KEY_SETTLE:-stages.resettle.max_steps}    # untimed re-settle steps
 DEM_KEY_TIMED=${DEM_KEY_TIMED:-stages.timed.max_steps}       # timed steps
 DEM_EXTRA_SET=${DEM_EXTRA_SET:-}                      # e.g. "--set output.snapshots=false"
-dem_available() { [ -n "$DEM_BIN" ] && [ -x "$DEM_BIN" ] && [ -f "$ROOT/bench/w1/w1_$1.toml" ]; }
+# The weak beds run the 100k config; the half bed moves the x_hi wall (walls.2) to x = 0.6.
+dem_toml() { case $1 in w*) echo "$ROOT/bench/w1/w1_100k.toml";; *) echo "$ROOT/bench/w1/w1_$1.toml";; esac; }
+dem_box_set() { case $1 in w50k) echo "--set walls.2.point=[0.6,0.0,0.0]";; esac; }
+dem_available() { [ -n "$DEM_BIN" ] && [ -x "$DEM_BIN" ] && [ -f "$(dem_toml $1)" ]; }
 run_dem() {
   local s=$1 r=$2
   local n=$(size_n $s) nset=$(size_nset $s) nrun=$(size_nrun dem $s)
@@ -137,8 +148,8 @@ run_dem() {
   rm -rf "$out" "$LOGDIR/$tag.mem".rank*; mkdir -p "$out"
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
   echo "== $tag $(date +%T) load $LOAD1"
-  $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" "$DEM_BIN" run "$ROOT/bench/w1/w1_$s.toml" --out "$out" \
-      --set "$DEM_KEY_BED=\"$PEERS/data/bed_$s.data.gz\"" --set "$DEM_KEY_SETTLE=$nset" \
+  $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" "$DEM_BIN" run "$(dem_toml $s)" --out "$out" $(dem_box_set $s) \
+      --set "$DEM_KEY_BED=\"$(bed_gz $s)\"" --set "$DEM_KEY_SETTLE=$nset" \
       --set "$DEM_KEY_TIMED=$nrun" $DEM_EXTRA_SET > "$log" 2>&1
   local rc=$? status=ok steps loop rep_rss contacts builds neigh
   read -r steps loop rep_rss contacts builds neigh < <(python3 - "$out/summary.json" <<'EOF' 2>/dev/null

@@ -14,5 +14,11 @@ add_test(NAME equivalence_default_case_np1_vs_np2
 add_test(NAME equivalence_ranks_and_partitions_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/moving_wall_5k.toml 1 2 3 2:slabs:z 3:slabs:x)
+# 567 spheres replaced by bubble-packed angular clumps (random orientations), cycled without
+# friction and gravity, then settled: 1, 2, 3 ranks, METIS and slabs.
+add_test(NAME equivalence_clump_bed_np1_np2_np3
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.toml 1 2 3 2:slabs:z 3:slabs:x)
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
+                     equivalence_clump_bed_np1_np2_np3
                      PROPERTIES TIMEOUT 900 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")

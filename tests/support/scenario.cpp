@@ -3,6 +3,7 @@
 #include <memory>
 #include <numbers>
 
+#include "core/integrator.hpp"
 #include "core/tri_mesh.hpp"
 
 namespace dem::testing {
@@ -35,6 +36,24 @@ std::size_t Scenario::add_sphere(const Vec3& x, double radius, const Vec3& v) {
                                             Vec3::Constant(0.4 * mass * radius * radius), radius,
                                             core::kSphereTemplate, 0);
   state.bodies.v[b] = v;
+  state.bodies.n_owned = state.bodies.size();
+  return b;
+}
+
+int Scenario::add_template(core::ClumpTemplate t) {
+  state.templates.push_back(std::move(t));
+  return static_cast<int>(state.templates.size()) - 1;
+}
+
+std::size_t Scenario::add_clump(int tmpl, const Vec3& x, double scale, const core::Quat& q,
+                                const Vec3& v, const Vec3& w) {
+  const core::BodyMass m = core::body_mass(state.templates[tmpl], state.materials[0].density, scale);
+  const std::size_t b = state.bodies.append(static_cast<core::Gid>(state.bodies.size() + 1), x,
+                                            m.mass, m.inertia, scale, tmpl, 0);
+  state.bodies.q[b] = q.normalized();
+  state.bodies.v[b] = v;
+  state.bodies.w[b] = w;
+  core::sync_angular_momentum(state.bodies, b);
   state.bodies.n_owned = state.bodies.size();
   return b;
 }

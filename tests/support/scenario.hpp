@@ -20,6 +20,13 @@ struct Scenario {
   // One solid material (index 0) and one wall material (index 1) with the same contact law.
   explicit Scenario(const core::Material& solid, const core::Material& wall = {});
   std::size_t add_sphere(const core::Vec3& x, double radius, const core::Vec3& v = core::Vec3::Zero());
+  // A template (returns its id) and a rigid body made from it: centre of mass x, orientation q
+  // (principal frame -> world), scale s; mass and inertia from the template (core::body_mass).
+  int add_template(core::ClumpTemplate t);
+  std::size_t add_clump(int tmpl, const core::Vec3& x, double scale,
+                        const core::Quat& q = core::Quat::Identity(),
+                        const core::Vec3& v = core::Vec3::Zero(),
+                        const core::Vec3& w = core::Vec3::Zero());
   core::Wall& add_plane(const core::Vec3& point, const core::Vec3& normal);
   // A triangle-mesh wall (core::build_tri_mesh of the soup), vertices in world coordinates.
   core::Wall& add_mesh_wall(const std::vector<std::array<core::Vec3, 3>>& triangles,

@@ -1,0 +1,33 @@
+#!/bin/bash
+# Strong and weak scaling, 1 -> 2 ranks, of dem, LAMMPS and LIGGGHTS on the W1 dense bed, in one run:
+#   strong: the 100k bed on 1 and on 2 ranks;
+#   weak:   49,304 spheres per rank: the half bed (bed_w50k, 0.6 x 1.2 m) on 1 rank, the half and
+#           its mirror image (bed_w100k, 1.2 x 1.2 m) on 2 ranks (bench/scaling/make_weak_beds.py).
+# Each round runs all of them (bench/w1/run_w1.sh, the same protocol and timed segments as W1),
+# rounds interleaved so a slow spell of the machine hits every code; then
+# bench/scaling/summarize_scaling.py prints per-core rates and parallel efficiencies.
+#
+#   DEM_BIN=build/dem REPS=2 bash bench/scaling/run_scaling.sh
+# Environment: REPS (2), DEM_BIN (required for dem), WORK (bench/work), and the W1_* step counts of
+# run_w1.sh (defaults here: 1000 timed steps for dem and LAMMPS, 600 for LIGGGHTS).
+set -u
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+WORK="${WORK:-$ROOT/bench/work}"
+OUT="$WORK/scaling"
+mkdir -p "$OUT"
+REPS=${REPS:-2}
+export W1_LMP_100K=${W1_LMP_100K:-1000} W1_LIG_100K=${W1_LIG_100K:-600} W1_DEM_100K=${W1_DEM_100K:-1000}
+export DEM_BIN=${DEM_BIN:-} WORK
+rm -f "$OUT"/part_*.csv
+for r in $(seq 1 "$REPS"); do
+  NP=1 SIZES="100k w50k" REPS=1 RESULTS="$OUT/part_np1_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+  NP=2 SIZES="100k w100k" REPS=1 RESULTS="$OUT/part_np2_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+done
+# one table: the rep column is the round
+{
+  head -1 "$OUT/part_np1_r1.csv"
+  for r in $(seq 1 "$REPS"); do
+    for np in 1 2; do tail -n +2 "$OUT/part_np${np}_r$r.csv" | awk -F, -v OFS=, -v r="$r" '{$3 = r; print}'; done
+  done
+} > "$OUT/scaling_results.csv"
+python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" | tee "$OUT/scaling_summary.md"
