@@ -1,9 +1,11 @@
 #include "cases/case_builder.hpp"
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "core/counter_rng.hpp"
+#include "core/integrator.hpp"
 #include "core/packing.hpp"
 #include "core/tri_mesh.hpp"
 #include "io/lammps_data.hpp"
@@ -92,6 +94,51 @@ std::vector<core::SphereSeed> generate(const io::BodyGroupConfig& g, std::vector
   return out;
 }
 
+// Clumps of a data file's Molecules section: the atoms of one molecule (in Atoms order) are the
+// pebbles of one body of the template, in the template's pebble order; the pose is fitted
+// (core::fit_rigid), the scale is atom radius / pebble radius, and a fit worse than 1e-3 of the
+// pebble radius (data files print ~6 digits) is an input error. Bodies get gids in increasing molecule id; velocity = the
+// mean atom velocity.
+void add_molecule_clumps(core::State& s, const io::BodyGroupConfig& g, int tmpl, int mat,
+                         core::Gid& next_gid) {
+  const io::LammpsData data = io::read_lammps_data(g.file);
+  std::map<std::int64_t, std::vector<const io::SphereRecord*>> molecules;
+  for (const io::SphereRecord& r : data.spheres) {
+    if (r.molecule == 0)
+      throw InputError(str(g.where, ": ", g.file, ": atom ", r.id, " has no molecule (molecules = \"",
+                           g.molecules, "\" needs a Molecules section for every atom)"));
+    molecules[r.molecule].push_back(&r);
+  }
+  const core::ClumpTemplate& t = s.templates[tmpl];
+  for (const auto& [mol, atoms] : molecules) {
+    if (static_cast<int>(atoms.size()) != t.size())
+      throw InputError(str(g.where, ": ", g.file, ": molecule ", mol, " has ", atoms.size(),
+                           " atoms, template '", t.name, "' has ", t.size(), " pebbles"));
+    const double scale = 0.5 * atoms[0]->diameter / t.pebble_radius[0];
+    std::vector<Vec3> points;
+    Vec3 v = Vec3::Zero();
+    for (std::size_t k = 0; k < atoms.size(); ++k) {
+      points.push_back(atoms[k]->x);
+      v += atoms[k]->v / static_cast<double>(atoms.size());
+      if (std::fabs(0.5 * atoms[k]->diameter - scale * t.pebble_radius[k]) > 1e-6 * scale * t.pebble_radius[k])
+        throw InputError(str(g.where, ": ", g.file, ": atom ", atoms[k]->id, " of molecule ", mol,
+                             " has diameter ", atoms[k]->diameter, ", template '", t.name,
+                             "' pebble ", k, " needs ", 2.0 * scale * t.pebble_radius[k]));
+    }
+    const core::RigidFit fit = core::fit_rigid(t, scale, points);
+    if (fit.residual > 1e-3 * scale * t.pebble_radius[0])
+      throw InputError(str(g.where, ": ", g.file, ": molecule ", mol, " is not a rigid copy of template '",
+                           t.name, "' (pebble misfit ", fit.residual, " m; atoms must follow the "
+                           "template's pebble order)"));
+    const core::BodyMass m = core::body_mass(t, s.materials[mat].density, scale);
+    const std::size_t b = s.bodies.append(next_gid++, fit.x, m.mass, m.inertia, scale, tmpl, mat);
+    s.bodies.q[b] = fit.q;
+    s.bodies.v[b] = v;
+    s.bodies.dof[b] = g.fixed_dofs;
+    core::sync_angular_momentum(s.bodies, b);
+  }
+}
+
 }  // namespace
 
 std::vector<core::Material> stage_materials(const io::CaseConfig& c, const io::StageConfig& s) {
@@ -133,6 +180,11 @@ core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* re
   for (const io::WallConfig& w : c.walls) s.walls.push_back(make_wall(w, s.materials));
   core::Gid next_gid = 1;
   for (const io::BodyGroupConfig& g : c.bodies) {
+    const int group_material = core::find_material(s.materials, g.material);
+    if (!g.molecules.empty()) {
+      add_molecule_clumps(s, g, template_id(s, g.molecules), group_material, next_gid);
+      continue;
+    }
     std::vector<Vec3> velocities;
     const auto seeds = generate(g, &velocities);
     const int mat = core::find_material(s.materials, g.material);

@@ -83,6 +83,9 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
     const core::Measures& f = stages.back().final;
     j["contacts_per_particle"] = 2.0 * static_cast<double>(f.contacts) / f.bodies;
     j["neigh_pairs_per_particle"] = static_cast<double>(f.candidate_pairs) / f.bodies;
+    const double pebbles = static_cast<double>(col.sum(static_cast<std::int64_t>(s.pebbles.n_owned)));
+    j["pebbles"] = pebbles;
+    j["contacts_per_pebble"] = 2.0 * static_cast<double>(f.contacts) / pebbles;
   }
   j["neigh_builds"] = s.rebuilds;
   json walls = json::array();

@@ -77,6 +77,12 @@ core::ClumpTemplate build_template(const io::TemplateConfig& c, TemplateReport* 
         core::sphere_union_mass_properties(centres, radii, 1e-8, c.where);
     r.union_volume = union_mp.volume;
     core::MassProperties mp = c.mass_from == "mesh" ? mesh_mp : union_mp;
+    if (c.mass_from == "given") {  // the pebbles are taken to be in the principal frame
+      mp = core::MassProperties{};
+      mp.volume = c.given_volume;
+      mp.principal_moments = c.given_inertia;
+      mp.method = "given";
+    }
     if (c.density_scaling) {  // mass of the mesh volume, distributed as the pebbles are
       const double k = mesh_mp.volume / union_mp.volume;
       mp.volume *= k;

@@ -31,4 +31,15 @@ struct BodyMass {
 };
 BodyMass body_mass(const ClumpTemplate& t, double density, double scale);
 
+// The pose of a body of template t (scale s) whose pebble centres are the given world points, in
+// pebble order: least-squares rotation (Kabsch 1976, SVD of the cross-covariance, proper
+// rotation), centre x = mean(points) - A(q) s mean(template pebbles); residual = the largest
+// distance between a fitted pebble centre and its point.
+struct RigidFit {
+  Vec3 x = Vec3::Zero();
+  Quat q = Quat::Identity();
+  double residual = 0.0;
+};
+RigidFit fit_rigid(const ClumpTemplate& t, double scale, const std::vector<Vec3>& points);
+
 }  // namespace dem::core

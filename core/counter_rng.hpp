@@ -24,6 +24,7 @@ constexpr std::uint64_t kPurposePacking = 1;
 constexpr std::uint64_t kPurposeVelocity = 2;
 constexpr std::uint64_t kPurposeOrientation = 3;
 constexpr std::uint64_t kPurposeJitter = 4;
+constexpr std::uint64_t kPurposeParticleShape = 0x5348415045ULL;  // "SHAPE": core/particle_shape
 
 // Bijective 64-bit avalanche mix.
 constexpr std::uint64_t mix64(std::uint64_t z) {

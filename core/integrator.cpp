@@ -17,21 +17,22 @@ inline Quat normalised(const Quat& q) {
   return out;
 }
 
-// Rotation of a clump by the angular-momentum leapfrog (header comment; MODELS.md c.3).
+// Rotation of a clump by the angular-momentum leapfrog (header comment; MODELS.md c.3). The
+// half-step orientation is a product of unit quaternions and is used without renormalising.
 void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, double dt_prev,
                   double dt_v) {
-  const Vec3& inertia = bd.inertia[b];
+  const Vec3 inv_inertia = bd.inertia[b].cwiseInverse();
   const std::uint8_t dof = bd.dof[b];
   const Quat q = bd.q[b];
   const Vec3 l_now = bd.angmom[b] + 0.5 * dt_prev * moment;
-  const Vec3 w_now = apply_world_inverse_inertia(q, inertia, l_now);
-  const Quat q_half = normalised(rotation_quaternion(0.5 * dt * w_now) * q);
+  const Vec3 w_now = q * (q.conjugate() * l_now).cwiseProduct(inv_inertia);
+  const Quat q_half = rotation_quaternion(0.5 * dt * w_now) * q;
   Vec3 l_next = bd.angmom[b] + dt_v * moment;
-  Vec3 w_next = apply_world_inverse_inertia(q_half, inertia, l_next);
+  Vec3 w_next = q_half * (q_half.conjugate() * l_next).cwiseProduct(inv_inertia);
   if (dof & kFixRotation) {
     for (int c = 0; c < 3; ++c)
       if (dof & (kFixWx << c)) w_next[c] = bd.w[b][c];
-    l_next = apply_world_inertia(q_half, inertia, w_next);
+    l_next = apply_world_inertia(q_half, bd.inertia[b], w_next);
   }
   bd.angmom[b] = l_next;
   bd.w[b] = w_next;

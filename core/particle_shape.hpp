@@ -32,7 +32,6 @@
 namespace dem::core {
 
 // Stream of the shape generator (distinct from the kPurpose* of counter_rng.hpp).
-constexpr std::uint64_t kPurposeParticleShape = 0x5348415045ULL;  // "SHAPE"
 
 struct AngularParticleParams {
   double elongation = 1.4;  // L/I >= 1 (longest over intermediate extent)

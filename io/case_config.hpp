@@ -47,7 +47,9 @@ struct TemplateConfig {
   // bubble pack (mesh, angular)
   double distance_deg = 150.0, ratio = 0.3;
   int max_pebbles = 0;
-  std::string mass_from;  // mesh | pebbles
+  std::string mass_from;  // mesh | pebbles | given
+  double given_volume = 0.0;  // mass_from = given: V and principal I (unit density); the pebbles
+  core::Vec3 given_inertia = core::Vec3::Zero();  // are then in the principal frame already
   bool density_scaling = false;  // mass_from = pebbles: scale to the mesh volume's mass
   std::string where;
 };
@@ -69,6 +71,7 @@ struct BodyGroupConfig {
   double spacing = 0.0, jitter = 0.0;
   std::int64_t count = -1;
   std::string file;  // LAMMPS data file (type = file)
+  std::string molecules;  // type = file: template of the clumps its Molecules section defines
   std::uint64_t seed = 1;
   core::Vec3 velocity = core::Vec3::Zero();
   double velocity_spread = 0.0;  // each component + uniform(-spread, spread), m/s

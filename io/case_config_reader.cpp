@@ -343,9 +343,18 @@ void read_templates(const TomlTable& top, CaseConfig& c) {
       t.fail("source", "must be \"pebbles\", \"mesh\" or \"angular\"");
     }
     m.mass_from = t.string("mass_from", m.source == "pebbles" ? "pebbles" : "mesh");
-    t.require(m.mass_from == "pebbles" || (m.mass_from == "mesh" && m.source != "pebbles"),
-              "mass_from", m.source == "pebbles" ? "must be \"pebbles\" (no mesh given)"
-                                                 : "must be \"mesh\" or \"pebbles\"");
+    t.require(m.mass_from == "pebbles" || m.mass_from == "given" ||
+                  (m.mass_from == "mesh" && m.source != "pebbles"),
+              "mass_from", m.source == "pebbles" ? "must be \"pebbles\" or \"given\" (no mesh)"
+                                                 : "must be \"mesh\", \"pebbles\" or \"given\"");
+    if (m.mass_from == "given") {  // PFC's user-given V and I (MODELS.md c.1, option 3)
+      m.given_volume = t.number("volume");
+      t.require(m.given_volume > 0.0 && std::isfinite(m.given_volume), "volume",
+                "must be > 0 (template units^3)");
+      m.given_inertia = t.vec3("inertia");
+      t.require(m.given_inertia.minCoeff() > 0.0, "inertia",
+                "must be three principal moments > 0 for unit density (template units^5)");
+    }
     m.density_scaling = t.boolean("density_scaling", false);
     t.require(!m.density_scaling || (m.mass_from == "pebbles" && m.source != "pebbles"),
               "density_scaling", "needs mass_from = \"pebbles\" and a mesh to scale to");
@@ -418,6 +427,13 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
       }
     } else if (g.type == "file") {
       g.file = resolve_relative(c.file, t.string("file"));
+      if (t.has("molecules")) {
+        g.molecules = t.string("molecules");
+        bool known = false;
+        for (const TemplateConfig& m : c.templates) known |= m.name == g.molecules;
+        t.require(known, "molecules", "names no [[templates]] entry");
+        t.require(!t.has("clump"), "clump", "cannot be combined with molecules (already clumps)");
+      }
     } else {
       t.fail("type", "must be \"lattice\", \"random\" or \"file\"");
     }

@@ -222,7 +222,7 @@ LammpsData read_lammps_data(const std::string& path) {
 
   std::unordered_map<std::int64_t, std::size_t> index_of;  // id -> position in data.spheres
   std::vector<int> line_of;                                // Atoms line of each record
-  int atoms_line = 0, velocities_line = 0;
+  int atoms_line = 0, velocities_line = 0, molecules_line = 0;
   while (more) {
     const std::string name(line.content);
     const int at = line.number;
@@ -261,11 +261,31 @@ LammpsData read_lammps_data(const std::string& path) {
       });
       if (count != header.atoms)
         in.fail(at, "Velocities section has ", count, " lines, header says ", header.atoms, " atoms");
-    } else if (name == "Masses" || name == "Molecules") {
+    } else if (name == "Molecules") {  // fix property/atom mol: "id molecule-id"
+      if (!atoms_line) in.fail(at, "Molecules section before the Atoms section");
+      if (molecules_line) in.fail(at, "second Molecules section (first at line ", molecules_line, ")");
+      molecules_line = at;
+      std::vector<bool> seen(data.spheres.size(), false);
+      std::int64_t count = 0;
+      more = read_section(in, line, [&](const Line& l) {
+        if (l.tokens.size() != 2) in.fail(l.number, "Molecules line needs 'id molecule' (2 values), got ", l.tokens.size());
+        const auto id = in.number<std::int64_t>(l, 0, "atom id");
+        const auto it = index_of.find(id);
+        if (it == index_of.end()) in.fail(l.number, "molecule for atom id ", id, ", which is not in Atoms");
+        if (seen[it->second]) in.fail(l.number, "second molecule line for atom id ", id);
+        seen[it->second] = true;
+        ++count;
+        const auto mol = in.number<std::int64_t>(l, 1, "molecule id");
+        if (mol < 1) in.fail(l.number, "molecule id ", mol, " (must be >= 1)");
+        data.spheres[it->second].molecule = mol;
+      });
+      if (count != header.atoms)
+        in.fail(at, "Molecules section has ", count, " lines, header says ", header.atoms, " atoms");
+    } else if (name == "Masses") {
       more = read_section(in, line, [](const Line&) {});
     } else {
-      in.fail(at, "section '", name, "' is not supported (Atoms, Velocities; Masses and Molecules "
-              "are skipped)");
+      in.fail(at, "section '", name, "' is not supported (Atoms, Velocities, Molecules; Masses is "
+              "skipped)");
     }
   }
   if (!atoms_line && header.atoms > 0)

@@ -7,7 +7,8 @@
 //                     ("0 bonds", ...) must be zero; a tilt line "xy xz yz" must be all zero
 //   Atoms [# sphere]  id type diameter density x y z [ix iy iz]   (image flags are ignored)
 //   Velocities        id vx vy vz wx wy wz                          (optional; zero when absent)
-//   Masses, Molecules sections are skipped; any other section is an InputError.
+//   Molecules         id molecule-id   (optional, fix property/atom mol; 0 when absent)
+//   Masses is skipped; any other section is an InputError.
 // '#' starts a comment anywhere. Files ending in ".gz" (or starting with the gzip magic) are
 // decompressed transparently through zlib.
 //
@@ -31,6 +32,7 @@ struct SphereRecord {
   core::Vec3 x = core::Vec3::Zero();
   core::Vec3 v = core::Vec3::Zero();
   core::Vec3 omega = core::Vec3::Zero();
+  std::int64_t molecule = 0;  // 0: none
 };
 
 struct LammpsData {

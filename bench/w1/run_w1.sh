@@ -46,24 +46,29 @@ MW="$PEERS/common/memwrap.sh"
 W1_LMP_20K=${W1_LMP_20K:-6000}; W1_LMP_100K=${W1_LMP_100K:-1500}
 W1_LIG_20K=${W1_LIG_20K:-4000}; W1_LIG_100K=${W1_LIG_100K:-800}
 W1_DEM_20K=${W1_DEM_20K:-6000}; W1_DEM_100K=${W1_DEM_100K:-1500}
+W2_STEPS=${W2_STEPS:-10000}   # W2 timed steps, LAMMPS and dem
 NSET_20K=${NSET_20K:-1000}; NSET_100K=${NSET_100K:-400}
 
 # per-size settings: box sides LX x LY (walls at x = 0, LX, y = 0, LY, floor z = 0, open top).
 # w50k / w100k: the weak-scaling beds cut from the 100k bed (bench/scaling/make_weak_beds.py):
 # one half (0.6 x 1.2 m) and that half with its mirror image (1.2 x 1.2 m, twice the spheres).
-size_n()    { case $1 in 20k) echo 20000;; 100k) echo 100000;; w50k) echo 49304;; w100k) echo 98608;;
+# c4k: the W2 clump bed (4,000 rigid 5-pebble clumps, N counts pebbles; LAMMPS in.w2 with fix
+# rigid/small, dem bench/w2/w2_4k.toml; LIGGGHTS cannot read pre-built clumps and is skipped).
+size_n()    { case $1 in 20k|c4k) echo 20000;; 100k) echo 100000;; w50k) echo 49304;; w100k) echo 98608;;
                          *) echo "unknown size $1" >&2; exit 2;; esac; }
-size_lx()   { case $1 in 20k) echo 0.535;; 100k|w100k) echo 1.2;; w50k) echo 0.6;; esac; }
-size_ly()   { case $1 in 20k) echo 0.535;; *) echo 1.2;; esac; }
-size_nset() { case $1 in 20k) echo $NSET_20K;; *) echo $NSET_100K;; esac; }
+size_lx()   { case $1 in 20k|c4k) echo 0.535;; 100k|w100k) echo 1.2;; w50k) echo 0.6;; esac; }
+size_ly()   { case $1 in 20k|c4k) echo 0.535;; *) echo 1.2;; esac; }
+size_nset() { case $1 in 20k|c4k) echo $NSET_20K;; *) echo $NSET_100K;; esac; }
+peer_input() { case $1 in c4k) echo in.w2;; *) echo in.w1;; esac; }
 size_nrun() {   # size_nrun CODE SIZE (the weak beds take the 100k counts)
   case $1_$2 in
-    lammps_20k) echo $W1_LMP_20K;; lammps_*) echo $W1_LMP_100K;;
+    lammps_20k) echo $W1_LMP_20K;; lammps_c4k|dem_c4k) echo $W2_STEPS;; lammps_*) echo $W1_LMP_100K;;
     liggghts_20k) echo $W1_LIG_20K;; liggghts_*) echo $W1_LIG_100K;;
     dem_20k) echo $W1_DEM_20K;; dem_*) echo $W1_DEM_100K;;
   esac
 }
-bed_gz() { case $1 in w*) echo "$WORK/data/bed_$1.data.gz";; *) echo "$PEERS/data/bed_$1.data.gz";; esac; }
+bed_gz() { case $1 in w*) echo "$WORK/data/bed_$1.data.gz";; c4k) echo "$PEERS/data/clumpbed_4k.data.gz";;
+                      *) echo "$PEERS/data/bed_$1.data.gz";; esac; }
 
 need() { command -v "$1" >/dev/null || { echo "run_w1.sh: '$1' not found ($2)" >&2; exit 2; }; }
 [ -x /usr/bin/time ] || { echo "run_w1.sh: GNU time missing: apt-get install -y time" >&2; exit 2; }
@@ -105,7 +110,7 @@ run_peer() {
   rm -f "$LOGDIR/$tag.mem".rank* "$log"
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
   echo "== $tag $(date +%T) load $LOAD1"
-  (cd "$PEERS/$code" && $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" $exe -in in.w1 -var data "$WORK/data/bed_$s.data" \
+  (cd "$PEERS/$code" && $MPIRUN bash "$MW" "$LOGDIR/$tag.mem" $exe -in "$(peer_input $s)" -var data "$WORK/data/bed_$s.data" \
       -var L "$(size_lx $s)" -var LX "$(size_lx $s)" -var LY "$(size_ly $s)" -var nset $nset -var nrun $nrun -log "$log" -screen /dev/null) \
       > "$LOGDIR/$tag.out" 2>&1
   local rc=$?
@@ -113,7 +118,7 @@ run_peer() {
   local loop steps atoms contacts builds neigh status=ok
   read -r loop steps atoms < <(grep -E '^Loop time of' "$log" 2>/dev/null | tail -1 |
       sed -E 's/^Loop time of ([0-9.eE+-]+) on [0-9]+ procs for ([0-9]+) steps with ([0-9]+) atoms.*/\1 \2 \3/')
-  contacts=$(grep -E '^CONTACTS_PER_PARTICLE' "$log" 2>/dev/null | tail -1 | awk '{printf "%.4f", $2}')
+  contacts=$(grep -E '^CONTACTS_PER_(PARTICLE|PEBBLE)' "$log" 2>/dev/null | tail -1 | awk '{printf "%.4f", $2}')
   builds=$(grep -E '^Neighbor list builds' "$log" 2>/dev/null | tail -1 | awk '{print $NF}')
   neigh=$(grep -E '^Ave neighs/atom' "$log" 2>/dev/null | tail -1 | awk '{printf "%.4f", $NF}')
   if [ $rc -ne 0 ] || [ "$(grep -cE '^Loop time of' "$log" 2>/dev/null)" -lt 2 ] || [ "${steps:-}" != "$nrun" ]; then
@@ -137,7 +142,8 @@ DEM_KEY_SETTLE=${DEM_KEY_SETTLE:-stages.resettle.max_steps}    # untimed re-sett
 DEM_KEY_TIMED=${DEM_KEY_TIMED:-stages.timed.max_steps}       # timed steps
 DEM_EXTRA_SET=${DEM_EXTRA_SET:-}                      # e.g. "--set output.snapshots=false"
 # The weak beds run the 100k config; the half bed moves the x_hi wall (walls.2) to x = 0.6.
-dem_toml() { case $1 in w*) echo "$ROOT/bench/w1/w1_100k.toml";; *) echo "$ROOT/bench/w1/w1_$1.toml";; esac; }
+dem_toml() { case $1 in w*) echo "$ROOT/bench/w1/w1_100k.toml";; c4k) echo "$ROOT/bench/w2/w2_4k.toml";;
+                        *) echo "$ROOT/bench/w1/w1_$1.toml";; esac; }
 dem_box_set() { case $1 in w50k) echo "--set walls.2.point=[0.6,0.0,0.0]";; esac; }
 dem_available() { [ -n "$DEM_BIN" ] && [ -x "$DEM_BIN" ] && [ -f "$(dem_toml $1)" ]; }
 run_dem() {
@@ -161,7 +167,8 @@ except Exception:
 def g(k):
     v = s.get(k)
     return "-" if v is None else str(v)
-print(g("timed_steps"), g("timed_seconds"), g("peak_rss_kb"), g("contacts_per_particle"), g("neigh_builds"),
+print(g("timed_steps"), g("timed_seconds"), g("peak_rss_kb"),
+      g("contacts_per_pebble") if "c4k" in sys.argv[1] else g("contacts_per_particle"), g("neigh_builds"),
       g("neigh_pairs_per_particle"))
 EOF
   )
@@ -178,7 +185,7 @@ for r in $(seq 1 $REPS); do
   for s in $SIZES; do
     for code in $CODES; do
       case $code in
-        lammps|liggghts) run_peer $code $s $r ;;
+        lammps|liggghts) [ "$code/$s" = liggghts/c4k ] || run_peer $code $s $r ;;
         dem) if dem_available $s; then run_dem $s $r
              elif [ $r -eq 1 ]; then echo "   (dem skipped for $s: DEM_BIN not executable or bench/w1/w1_$s.toml missing)"; fi ;;
         *) echo "unknown code $code" >&2; exit 2 ;;

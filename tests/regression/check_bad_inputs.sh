@@ -62,7 +62,11 @@ stage_kratio_zero         | 2 | run @C@/stage_kratio_zero.toml --out @OUT@      
 lattice_count_zero        | 2 | run @C@/lattice_count_zero.toml --out @OUT@        | lattice_count_zero.toml:35: ;; key 'bodies[0].count' = 0 ;; must be >= 1
 duplicate_stage_name      | 2 | run @C@/duplicate_stage_name.toml --out @OUT@      | duplicate_stage_name.toml:42: ;; key 'stages[1].name' = 'settle' ;; already defined
 check_stage_max_time_inf  | 2 | check @C@/stage_max_time_inf.toml                  | stage_max_time_inf.toml:39: ;; key 'stages[0].max_time' = inf ;; expected a finite number
+template_open_mesh        | 2 | run @C@/template_open_mesh.toml --out @OUT@        | template_open_mesh.toml ;; templates[0] ;; template 'rock' ;; open_square.stl ;; not closed
+template_bad_pebble       | 2 | run @C@/template_bad_pebble.toml --out @OUT@       | template_bad_pebble.toml ;; key 'templates[0].pebbles' ;; radius > 0
+replace_unknown_template  | 2 | run @C@/replace_unknown_template.toml --out @OUT@  | replace_unknown_template.toml ;; stages[0].replace_spheres.template' = 'boulder' ;; names no [[templates]] entry
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
+good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
 good_check                | 0 | check @C@/good.toml                                | good.toml: valid ;; "dt_mode": "auto"
 EOF
