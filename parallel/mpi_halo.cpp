@@ -68,10 +68,13 @@ void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
 // With a neighbourhood (a distributed-graph communicator whose sources = destinations = `peers`,
 // increasing) only the peers exchange (MPI_Neighbor_alltoall(v)); out[r] must be empty for every
 // other rank. Without one (graph == MPI_COMM_NULL) every rank exchanges with every rank.
+// known_counts (per rank, in records): what will arrive, when the caller knows it (ghost updates
+// follow the send lists of the last exchange): the count messages are then skipped.
 template <typename T>
 std::vector<T> exchange(MPI_Comm comm, MPI_Comm graph, const std::vector<int>& peers,
                         const std::vector<std::vector<T>>& out, std::vector<int>* arrived_counts,
-                        std::int64_t* bytes, std::int64_t* messages) {
+                        std::int64_t* bytes, std::int64_t* messages,
+                        const std::vector<int>* known_counts = nullptr) {
   const int size = static_cast<int>(out.size());
   std::vector<int> ranks;
   if (graph == MPI_COMM_NULL) {
@@ -85,7 +88,10 @@ std::vector<T> exchange(MPI_Comm comm, MPI_Comm graph, const std::vector<int>& p
   std::size_t total_out = 0;
   for (int k = 0; k < n; ++k) send_counts[k] = static_cast<int>(out[ranks[k]].size() * sizeof(T));
   for (const auto& o : out) total_out += o.size() * sizeof(T);
-  if (graph == MPI_COMM_NULL) {
+  if (known_counts) {
+    for (int k = 0; k < n; ++k)
+      recv_counts[k] = (*known_counts)[ranks[k]] * static_cast<int>(sizeof(T));
+  } else if (graph == MPI_COMM_NULL) {
     check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm),
               "MPI_Alltoall(counts)");
   } else {
@@ -318,7 +324,8 @@ void MpiHalo::update_ghosts(core::State& s) {
       out[r].push_back(g);
     }
   }
-  const auto in = exchange(comm_, graph_, peers_, out, nullptr, &bytes_sent_, &messages_sent_);
+  const auto in = exchange(comm_, graph_, peers_, out, nullptr, &bytes_sent_, &messages_sent_,
+                           &import_counts_);
   DEM_CHECK(in.size() == bd.n_ghost(), "ghost update of ", in.size(), " bodies for ",
             bd.n_ghost(), " ghosts");
   for (std::size_t k = 0; k < in.size(); ++k) {

@@ -145,5 +145,7 @@ for np in $NPS; do
     for seg in $SEGS; do launch "$method" "$np" "$seg"; done
   done
 done
-echo "sweep: $(( $(date +%s) - t_sweep )) s of wall time" | tee "$OUT/sweep_seconds.txt"
+echo "sweep: $(( $(date +%s) - t_sweep )) s of wall time this invocation ($(grep -c ',no$' "$SWEEP") launches run," \
+     "$(grep -c ',yes$' "$SWEEP") kept); the launches themselves took $(awk -F, 'NR > 1 {s += $5} END {printf "%.0f", s}' "$SWEEP") s" |
+  tee "$OUT/sweep_seconds.txt"
 python3 "$ROOT/bench/comm/summarize_comm.py" "$OUT" || { echo "run_comm.sh: summarize_comm.py failed" >&2; exit 1; }

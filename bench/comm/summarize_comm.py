@@ -127,7 +127,6 @@ def table_rows(runs):
         else:
             row["rebuild_msgs_rank"] = None
         row["pf_min_over_avg"] = L["pf_min"] / L["pf_avg"] if L["pf_avg"] > 0 else None
-        row["hash_agrees_short"] = None
         out.append(row)
     # a run of one rank stands for every method
     singles = [r for r in out if r["np"] == 1]
@@ -160,7 +159,8 @@ def table_md(rows):
         reb = "-" if r["np"] == 1 or r["method"] != "metis" else (
             f"{r['rebalances']}" + (f" ({r['imb_before']:.3f}→{r['imb_after']:.3f})" if r["rebalances"] else ""))
         lines.append(
-            f"| {r['method']} | {r['np']} | {r['blocks']} | {r['edge_cut']} | {r['imbalance']:.3f} | {reb} "
+            f"| {r['method']} | {r['np']} | {r['blocks'] if r['np'] > 1 else '-'} "
+            f"| {r['edge_cut'] if r['np'] > 1 else '-'} | {r['imbalance']:.3f} | {reb} "
             f"| {r['owned_max']:.0f} | {r['owned_mean']:.0f} | {r['ghosts_max']:.0f} | {r['ghosts_mean']:.0f} "
             f"| {r['ghost_ratio']:.3f}; {r['ghost_ratio_max']:.3f} "
             f"| {r['neigh_max']:.0f} / {r['neigh_mean']:.2f} "
@@ -213,6 +213,9 @@ def project(rows, a):
 
     nets = [("InfiniBand-class", a.ib_latency, a.ib_bandwidth), ("10 GbE", a.eth_latency, a.eth_bandwidth)]
     coll_per_step = a.coll_per_step + a.measure_allreduces / a.measure_interval
+    coll_opt = coll_per_step - 1  # the displacement max and the fault flag in one MPI_Allreduce
+    # rebuild traffic per rebuild over one update, measured (migration + histories + full records)
+    reb_ratio = ref["rebuild_bytes_rank"] / ref["upd_bytes_rank"] if ref["upd_bytes_rank"] else 2.0
     out = []
     out.append("Inputs (measured unless marked *model*):\n")
     out.append(f"- per-core speed r = {a.rate:.3g} particle-steps/s/core ({a.rate_source}); "
@@ -234,7 +237,8 @@ def project(rows, a):
                f"every step (no servo wall yet); with a servo add one more.")
     out.append(f"- *model* rebuild: every {a.rebuild_interval:g} steps (assumed for a loaded footing; the settled "
                f"bed of the sweep rebuilt every ~{a.measured_interval:.0f} steps counting the two forced at the "
-               f"stage starts), {BODY_RECORD_BYTES / GHOST_STATE_BYTES:.2f} x the update bytes + "
+               f"stage starts), {reb_ratio:.2f} x the update bytes (measured at N = {ref_np}: full records, "
+               f"migration, histories) + "
                f"4 exchanges (8 x neighbours messages) + an MPI_Allreduce of 8 B x blocks (the rebalance "
                f"check, 100 blocks per rank: it grows with P).")
     out.append("- efficiency E = T_comp / (T_comp x imbalance + T_comm); the imbalance is the measured max/mean "
@@ -243,20 +247,22 @@ def project(rows, a):
                "), *assumed* the same at 256 ranks. E_g also counts the duplicated pair work on ghosts "
                f"(*model*: T_comp x (1 + {a.ghost_work:g} x ghosts/owned); the pairs across a rank boundary are "
                "computed on both sides). Latencies are added as if serial (conservative: the neighbour "
-               "messages of one exchange overlap in practice).\n")
+               "messages of one exchange overlap in practice). E_opt: E with two changes to dem (*model*): "
+               "update_ghosts skips the count exchange (the counts are fixed between rebuilds: neighbours "
+               "messages instead of 2 x neighbours) and the two per-step MPI_Allreduce are fused into one.\n")
 
-    def comm_time(p, owned, ghosts_max, neigh, lat, bw):
-        t_halo = 2 * neigh * lat + GHOST_STATE_BYTES * ghosts_max / bw
-        t_coll = coll_per_step * log2ceil(p) * lat
+    def comm_time(p, owned, ghosts_max, neigh, lat, bw, opt=False):
+        t_halo = (1 if opt else 2) * neigh * lat + GHOST_STATE_BYTES * ghosts_max / bw
+        t_coll = (coll_opt if opt else coll_per_step) * log2ceil(p) * lat
         blocks = 100 * p
-        t_reb = (BODY_RECORD_BYTES * ghosts_max / bw + 8 * neigh * lat
+        t_reb = (reb_ratio * GHOST_STATE_BYTES * ghosts_max / bw + 8 * neigh * lat
                  + 2 * log2ceil(p) * lat + 2 * 8 * blocks / bw) / a.rebuild_interval
         return t_halo, t_coll, t_reb
 
     hdr = ("| case | P | owned/rank | ghosts max (model) | neighbours | network | T_comp µs | T_halo µs "
-           "| T_coll µs | T_rebuild µs | comm/compute | E (METIS imb.) | E_g | E (bricks imb.) |")
+           "| T_coll µs | T_rebuild µs | comm/compute | E (METIS imb.) | E_g | E_opt | E (bricks imb.) |")
     out.append(hdr)
-    out.append("|" + "---|" * 14)
+    out.append("|" + "---|" * 15)
     cases = []
     for p in (64, 256):
         cases.append(("strong, 1M footing box", p, 1e6 / p))
@@ -283,10 +289,11 @@ def project(rows, a):
                 e = t_comp / (t_comp * imb_m + t_comm)
                 e_g = t_comp / (t_comp * (1 + a.ghost_work * g_mean / owned) * imb_m + t_comm)
                 e_b = t_comp / (t_comp * imb_b + t_comm) if imb_b and name.startswith("strong") else None
+                e_o = t_comp / (t_comp * imb_m + sum(comm_time(p, owned, g_max, neigh, lat, bw, opt=True)))
                 out.append(
                     f"| {name} ({variant}) | {p} | {owned:,.0f} | {g_max:,.0f} | {neigh:.0f} | {net} "
                     f"| {t_comp * 1e6:,.0f} | {t_halo * 1e6:,.1f} | {t_coll * 1e6:,.1f} | {t_reb * 1e6:,.1f} "
-                    f"| {t_comm / t_comp:.3f} | {e:.2f} | {e_g:.2f} | {f(e_b, '.2f')} |")
+                    f"| {t_comm / t_comp:.3f} | {e:.2f} | {e_g:.2f} | {e_o:.2f} | {f(e_b, '.2f')} |")
     out.append("")
     out.append(f"Networks (*assumed*): InfiniBand-class {a.ib_latency * 1e6:g} µs, {a.ib_bandwidth / 1e9:g} GB/s; "
                f"10 GbE {a.eth_latency * 1e6:g} µs, {a.eth_bandwidth / 1e9:g} GB/s. The bricks column applies the "
