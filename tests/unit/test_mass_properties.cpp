@@ -15,10 +15,13 @@
 #include "core/mass_properties.hpp"
 #include "core/tri_mesh.hpp"
 #include "support/mesh_shapes.hpp"
+#include "support/test_helpers.hpp"
 
 using namespace dem::core;
 
 namespace {
+
+using dem::testing::input_error_message;
 
 using dem::testing::add_quad;
 using dem::testing::cube_soup;
@@ -26,17 +29,6 @@ using dem::testing::Soup;
 constexpr double kPi = std::numbers::pi;
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
-
-template <typename F>
-std::string input_error_message(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL("expected an InputError");
-  return {};
-}
 
 double ball_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
 

@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "core/tri_mesh.hpp"
 #include "io/mesh_reader.hpp"
+#include "support/test_helpers.hpp"
 
 using dem::core::InputError;
 using dem::core::Vec3;
@@ -20,22 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh directory per test run, removed at exit.
-const fs::path& scratch_dir() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("dem_mesh_reader_" + std::to_string(::getpid()));
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
+using dem::testing::scratch_dir;
+using dem::testing::input_error_message;
 
 std::string write_file(const std::string& name, const std::string& bytes) {
   const fs::path path = scratch_dir() / name;
@@ -80,17 +67,6 @@ std::string binary_stl(const TriangleSoup& soup, const std::string& header) {
     bytes.append(2, '\0');  // attribute byte count
   }
   return bytes;
-}
-
-template <typename F>
-std::string input_error_message(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL("expected an InputError");
-  return {};
 }
 
 }  // namespace

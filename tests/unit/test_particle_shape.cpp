@@ -18,6 +18,7 @@
 #include "core/tri_mesh.hpp"
 #include "io/mesh_reader.hpp"
 #include "io/stl_writer.hpp"
+#include "support/test_helpers.hpp"
 
 using dem::core::angular_particle_soup;
 using dem::core::AngularParticleParams;
@@ -30,23 +31,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using dem::testing::scratch_dir;
 
-const fs::path& scratch_dir() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("dem_particle_shape_" + std::to_string(::getpid()));
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
+constexpr double kPi = std::numbers::pi;
 
 AngularParticleParams shape(std::uint64_t seed, double elongation = 1.4, double flatness = 1.3) {
   AngularParticleParams p;

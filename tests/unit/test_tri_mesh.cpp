@@ -8,10 +8,13 @@
 #include "core/errors.hpp"
 #include "core/tri_mesh.hpp"
 #include "support/mesh_shapes.hpp"
+#include "support/test_helpers.hpp"
 
 using namespace dem::core;
 
 namespace {
+
+using dem::testing::input_error_message;
 
 using dem::testing::Soup;
 using dem::testing::add_quad;
@@ -31,17 +34,6 @@ std::vector<MeshContact> contacts_of(const TriMesh& mesh, const Vec3& centre, do
 void check_vec(const Vec3& actual, const Vec3& expected, double tolerance) {
   INFO("actual " << actual.transpose() << ", expected " << expected.transpose());
   CHECK((actual - expected).cwiseAbs().maxCoeff() <= tolerance);
-}
-
-template <typename F>
-std::string input_error_message(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL("expected an InputError");
-  return {};
 }
 
 const TriMesh& single_triangle() {
