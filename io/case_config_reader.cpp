@@ -304,7 +304,7 @@ void read_templates(const TomlTable& top, CaseConfig& c) {
     t.require(m.name != "sphere", "name", "\"sphere\" is the built-in one-pebble template");
     for (const TemplateConfig& o : c.templates)
       if (o.name == m.name) t.fail("name", "a template of this name is already defined");
-    m.source = t.string("source");
+    m.source = t.string("source", "angular");  // the default crushed-limestone shape
     if (m.source == "pebbles") {
       for (const auto& row : t.number_rows("pebbles", 4)) {
         m.pebble_pos.emplace_back(row[0], row[1], row[2]);

@@ -69,6 +69,7 @@ good                      | 0 | run @C@/good.toml --out @OUT@ --quiet           
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
 good_check                | 0 | check @C@/good.toml                                | good.toml: valid ;; "dt_mode": "auto"
+good_templates            | 0 | check @C@/good_templates.toml                      | good_templates.toml: valid ;; "pebbles": 79 ;; "union_over_mesh_volume": 0.94385
 EOF
 )
 
