@@ -22,6 +22,7 @@ using core::str;
 
 constexpr idx_t kMetisSeed = 20240601;  // fixed: the same graph gives the same parts every run
 constexpr idx_t kMetisUfactor = 50;     // allowed imbalance 1.05 of the vertex weights
+constexpr std::int64_t kWorkWeight = 32;  // vertex weight per unit of work (an empty block: 1)
 // METIS sums vertex weights in idx_t; larger totals are scaled down to this (still exact ints).
 constexpr std::int64_t kMaxTotalVertexWeight = std::int64_t{1} << 28;
 // Per-rank weights above this are refused, so the sum over ranks cannot overflow int64.
@@ -81,14 +82,17 @@ BlockGraph block_graph(const BlockGrid& grid, std::span<const std::int64_t> weig
     grid.for_each_neighbour(b, [&](int other) { graph.adjncy.push_back(idx_t(other)); });
     graph.xadj.push_back(idx_t(graph.adjncy.size()));
   }
-  // Vertex weight = work + 1, scaled (exactly, in 128-bit integers) when the total is too big.
+  // Vertex weight = kWorkWeight x work + 1: an empty block still counts (parts stay whole) but
+  // weighs little, so thousands of empty blocks above a bed do not loosen the balance of the
+  // work. Scaled (exactly, in 128-bit integers) when the total is too big.
   __int128 total_work = 0;
-  for (const std::int64_t w : weights) total_work += w;
+  for (const std::int64_t w : weights) total_work += __int128(w) * kWorkWeight;
   const bool scale = total_work + n > kMaxTotalVertexWeight;
   const __int128 budget = kMaxTotalVertexWeight - n;
   graph.vwgt.resize(n);
   for (int b = 0; b < n; ++b) {
-    const __int128 w = scale ? weights[b] * budget / total_work : weights[b];
+    const __int128 work = __int128(weights[b]) * kWorkWeight;
+    const __int128 w = scale ? work * budget / total_work : work;
     graph.vwgt[b] = idx_t(w + 1);
   }
   return graph;

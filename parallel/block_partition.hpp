@@ -9,7 +9,8 @@
 //
 // BlockPartition: the owner (rank) of every block. partition() is collective: the per-block work
 // of every rank is summed exactly (integer MPI_Allreduce), rank 0 partitions the block graph
-// (26-neighbourhood, vertex weight = work + 1 so empty blocks still count, edge weight 1) with
+// (26-neighbourhood, vertex weight = 32 x work + 1 so empty blocks count but weigh little, edge
+// weight 1) with
 // METIS_PartGraphKway (fixed seed, contiguous parts where METIS manages, else plain k-way; a part
 // METIS leaves empty takes one peripheral block of the largest part) and broadcasts the owners,
 // so every rank holds the same vector; the same inputs give the same partition on every run.
