@@ -12,6 +12,7 @@
 # run_w1.sh (defaults here: 1000 timed steps for dem and LAMMPS, 600 for LIGGGHTS).
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+source "$ROOT/bench/common/merge_rounds.sh"
 WORK="${WORK:-$ROOT/bench/work}"
 OUT="$WORK/scaling"
 mkdir -p "$OUT"
@@ -23,11 +24,5 @@ for r in $(seq 1 "$REPS"); do
   NP=1 SIZES="100k w50k" REPS=1 RESULTS="$OUT/part_np1_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
   NP=2 SIZES="100k w100k" REPS=1 RESULTS="$OUT/part_np2_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
 done
-# one table: the rep column is the round
-{
-  head -1 "$OUT/part_np1_r1.csv"
-  for r in $(seq 1 "$REPS"); do
-    for np in 1 2; do tail -n +2 "$OUT/part_np${np}_r$r.csv" | awk -F, -v OFS=, -v r="$r" '{$3 = r; print}'; done
-  done
-} > "$OUT/scaling_results.csv"
+merge_rounds "$OUT" "$REPS" "$OUT/scaling_results.csv"
 python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" | tee "$OUT/scaling_summary.md"

@@ -9,6 +9,7 @@
 # Writes bench/work/w2/w2_results.csv and prints the table (bench/w2/summarize_w2.py).
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+source "$ROOT/bench/common/merge_rounds.sh"
 WORK="${WORK:-$ROOT/bench/work}"
 OUT="$WORK/w2"
 mkdir -p "$OUT"
@@ -21,10 +22,5 @@ for r in $(seq 1 "$REPS"); do
         bash "$ROOT/bench/w1/run_w1.sh" || exit $?
   done
 done
-{
-  head -1 "$OUT/part_np1_r1.csv"
-  for r in $(seq 1 "$REPS"); do
-    for np in 1 2; do tail -n +2 "$OUT/part_np${np}_r$r.csv" | awk -F, -v OFS=, -v r="$r" '{$3 = r; print}'; done
-  done
-} > "$OUT/w2_results.csv"
+merge_rounds "$OUT" "$REPS" "$OUT/w2_results.csv"
 python3 "$ROOT/bench/w2/summarize_w2.py" "$OUT/w2_results.csv" | tee "$OUT/w2_summary.md"
