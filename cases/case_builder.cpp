@@ -180,14 +180,13 @@ core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* re
   for (const io::WallConfig& w : c.walls) s.walls.push_back(make_wall(w, s.materials));
   core::Gid next_gid = 1;
   for (const io::BodyGroupConfig& g : c.bodies) {
-    const int group_material = core::find_material(s.materials, g.material);
+    const int mat = core::find_material(s.materials, g.material);
     if (!g.molecules.empty()) {
-      add_molecule_clumps(s, g, template_id(s, g.molecules), group_material, next_gid);
+      add_molecule_clumps(s, g, template_id(s, g.molecules), mat, next_gid);
       continue;
     }
     std::vector<Vec3> velocities;
     const auto seeds = generate(g, &velocities);
-    const int mat = core::find_material(s.materials, g.material);
     const double rho = s.materials[mat].density;
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const double r = seeds[k].r;

@@ -25,10 +25,10 @@ void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, d
   const std::uint8_t dof = bd.dof[b];
   const Quat q = bd.q[b];
   const Vec3 l_now = bd.angmom[b] + 0.5 * dt_prev * moment;
-  const Vec3 w_now = q * (q.conjugate() * l_now).cwiseProduct(inv_inertia);
+  const Vec3 w_now = apply_world_scaling(q, inv_inertia, l_now);
   const Quat q_half = rotation_quaternion(0.5 * dt * w_now) * q;
   Vec3 l_next = bd.angmom[b] + dt_v * moment;
-  Vec3 w_next = q_half * (q_half.conjugate() * l_next).cwiseProduct(inv_inertia);
+  Vec3 w_next = apply_world_scaling(q_half, inv_inertia, l_next);
   if (dof & kFixRotation) {
     for (int c = 0; c < 3; ++c)
       if (dof & (kFixWx << c)) w_next[c] = bd.w[b][c];
@@ -41,12 +41,16 @@ void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, d
 
 }  // namespace
 
+Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v) {
+  return q * (q.conjugate() * v).cwiseProduct(factors);
+}
+
 Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v) {
-  return q * principal.cwiseProduct(q.conjugate() * v);
+  return apply_world_scaling(q, principal, v);
 }
 
 Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v) {
-  return q * (q.conjugate() * v).cwiseQuotient(principal);
+  return apply_world_scaling(q, principal.cwiseInverse(), v);
 }
 
 void sync_angular_momentum(BodyStore& bd, std::size_t b) {

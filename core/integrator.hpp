@@ -20,8 +20,10 @@ namespace dem::core {
 
 void integrate(State& state);
 
-// A diag(I) A^T v and A diag(1/I) A^T v: world-frame inertia (or its inverse) of a body with
-// principal moments I and orientation q (body -> world) applied to v.
+// A diag(f) A^T v for the rotation A of q (body -> world): a body-frame diagonal tensor applied
+// in the world frame; with f = I or 1/I the world inertia (or its inverse) of a body with
+// principal moments I.
+Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v);
 Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
 Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
 // angmom[b] = I_world w[b]: call after setting w of a body by hand.

@@ -168,7 +168,9 @@ def g(k):
     v = s.get(k)
     return "-" if v is None else str(v)
 print(g("timed_steps"), g("timed_seconds"), g("peak_rss_kb"),
-      g("contacts_per_pebble") if "c4k" in sys.argv[1] else g("contacts_per_particle"), g("neigh_builds"),
+      # clumps (more pebbles than bodies) are compared per pebble, as the peers count atoms
+      g("contacts_per_pebble") if s.get("pebbles", 0) != s.get("parameters", {}).get("bodies", 0)
+      else g("contacts_per_particle"), g("neigh_builds"),
       g("neigh_pairs_per_particle"))
 EOF
   )
