@@ -11,6 +11,7 @@
 #include "cases/case_builder.hpp"
 #include "cases/reports.hpp"
 #include "cases/stage_loop.hpp"
+#include "cases/snapshots.hpp"
 #include "cases/summary.hpp"
 #include "io/case_config.hpp"
 #include "parallel/mpi_collectives.hpp"

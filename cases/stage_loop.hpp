@@ -38,7 +38,6 @@ struct RunContext {
 };
 
 StageResult run_stage(RunContext& run, const io::StageConfig& stage);
-void write_snapshot(RunContext& run);
 std::vector<std::string> series_columns(const core::State& state,
                                         const std::vector<Selection>& selections);
 

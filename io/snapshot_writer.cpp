@@ -13,105 +13,17 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "io/hdf5_util.hpp"
 
 namespace dem::io {
 namespace {
 
 namespace fs = std::filesystem;
 using core::str;
-
-// Thin MPI and HDF5 wrappers: every return code is checked, a failure throws.
-
-void mpi_ok(int rc, const char* call) {
-  if (rc == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int length = 0;
-  if (MPI_Error_string(rc, text, &length) != MPI_SUCCESS) length = 0;
-  throw std::runtime_error(str(call, " failed: ", std::string(text, length)));
-}
-
-// Keeps the outermost (API) and innermost (cause) record of the HDF5 error stack.
-herr_t keep_h5_error(unsigned depth, const H5E_error2_t* record, void* client) {
-  auto* ends = static_cast<std::pair<std::string, std::string>*>(client);
-  const std::string text = str(record->func_name, ": ", record->desc);
-  if (depth == 0) ends->first = text;
-  ends->second = text;
-  return 0;
-}
-
-[[noreturn]] void throw_h5(const std::string& call) {
-  std::pair<std::string, std::string> ends;
-  if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_h5_error, &ends) < 0) ends = {};
-  std::string message = str(call, " failed");
-  if (!ends.first.empty()) message += str(" (", ends.first, "; cause: ", ends.second, ")");
-  throw std::runtime_error(message);
-}
-
-// For identifiers (hid_t), status codes (herr_t) and yes/no answers (htri_t): negative is failure.
-template <typename Code>
-Code h5_check(Code code, const std::string& call) {
-  if (code < 0) throw_h5(call);
-  return code;
-}
-
-// Owns one HDF5 identifier. close() checks the return code; the destructor only closes what an
-// exception left open, where a second error cannot be reported.
-class H5Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  H5Handle(hid_t id, Closer closer, const std::string& call)
-      : id_(h5_check(id, call)), closer_(closer) {}
-  H5Handle(const H5Handle&) = delete;
-  H5Handle& operator=(const H5Handle&) = delete;
-  ~H5Handle() {
-    if (id_ >= 0) closer_(id_);
-  }
-  hid_t get() const { return id_; }
-  void close(const std::string& call) {
-    const hid_t id = std::exchange(id_, H5I_INVALID_HID);
-    h5_check(closer_(id), call);
-  }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
-
-// Runs `work` on rank 0 and makes every rank throw the same error if it failed there.
-template <typename Work>
-void run_on_root(MPI_Comm comm, int rank, Work&& work) {
-  enum : int { kOk = 0, kInput = 1, kRuntime = 2 };
-  std::array<int, 2> header = {kOk, 0};
-  std::string message;
-  if (rank == 0) {
-    try {
-      work();
-    } catch (const std::exception& error) {
-      header[0] = dynamic_cast<const core::InputError*>(&error) != nullptr ? kInput : kRuntime;
-      message = error.what();
-    }
-    header[1] = static_cast<int>(message.size());
-  }
-  mpi_ok(MPI_Bcast(header.data(), 2, MPI_INT, 0, comm), "MPI_Bcast (error header)");
-  if (header[0] == kOk) return;
-  message.resize(static_cast<std::size_t>(header[1]));
-  mpi_ok(MPI_Bcast(message.data(), header[1], MPI_CHAR, 0, comm), "MPI_Bcast (error text)");
-  if (header[0] == kInput) throw core::InputError(message);
-  throw std::runtime_error(message);
-}
-
-// This rank's contiguous block of records in the file, and the file's length, in records.
-struct Slab {
-  std::int64_t total = 0, offset = 0, local = 0;
-};
-
-Slab find_slab(MPI_Comm comm, int rank, std::int64_t local) {
-  Slab slab{0, 0, local};
-  mpi_ok(MPI_Exscan(&local, &slab.offset, 1, MPI_INT64_T, MPI_SUM, comm), "MPI_Exscan");
-  if (rank == 0) slab.offset = 0;  // MPI leaves rank 0's result undefined
-  mpi_ok(MPI_Allreduce(&local, &slab.total, 1, MPI_INT64_T, MPI_SUM, comm), "MPI_Allreduce");
-  return slab;
-}
+using h5::Handle;
+using h5::mpi_ok;
+using h5::run_on_root;
+using h5::Slab;
 
 // The per-pebble fields in file order: position is the XDMF geometry, the others its attributes.
 struct Field {
@@ -134,69 +46,25 @@ const void* field_data(const PebbleSnapshot& s, std::size_t field) {
   return data[field];
 }
 
-// Collective: every rank writes its slab; a rank with no records selects nothing.
-void write_field(hid_t file, hid_t transfer, const Field& field, const void* data,
-                 const Slab& slab) {
-  const std::string name = field.name;
-  const int dims = field.width == 1 ? 1 : 2;
-  const auto width = static_cast<hsize_t>(field.width);
-  const std::array<hsize_t, 2> extent = {static_cast<hsize_t>(slab.total), width};
-  const std::array<hsize_t, 2> start = {static_cast<hsize_t>(slab.offset), 0};
-  const std::array<hsize_t, 2> count = {static_cast<hsize_t>(slab.local), width};
-  H5Handle file_space(H5Screate_simple(dims, extent.data(), nullptr), H5Sclose,
-                      "H5Screate_simple " + name);
-  H5Handle dataset(H5Dcreate2(file, field.name, field.is_gid ? H5T_STD_I64LE : H5T_IEEE_F64LE,
-                              file_space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   H5Dclose, "H5Dcreate2 " + name);
-  if (slab.total > 0) {  // an empty dataset has no storage to write to (same on every rank)
-    H5Handle mem_space(H5Screate_simple(dims, count.data(), nullptr), H5Sclose,
-                       "H5Screate_simple (memory) " + name);
-    if (slab.local > 0) {
-      h5_check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                   count.data(), nullptr),
-               "H5Sselect_hyperslab " + name);
-    } else {
-      h5_check(H5Sselect_none(file_space.get()), "H5Sselect_none " + name);
-      h5_check(H5Sselect_none(mem_space.get()), "H5Sselect_none (memory) " + name);
-    }
-    static const std::int64_t kNothing = 0;  // HDF5 1.10 rejects a null buffer even when empty
-    const hid_t mem_type = field.is_gid ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
-    h5_check(H5Dwrite(dataset.get(), mem_type, mem_space.get(), file_space.get(), transfer,
-                      data != nullptr ? data : &kNothing),
-             "H5Dwrite " + name);
-    mem_space.close("H5Sclose (memory) " + name);
-  }
-  dataset.close("H5Dclose " + name);
-  file_space.close("H5Sclose " + name);
-}
-
-void write_scalar_attribute(hid_t file, const char* name, hid_t file_type, hid_t mem_type,
-                            const void* value) {
-  H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, str("H5Screate attribute ", name));
-  H5Handle attribute(H5Acreate2(file, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                     H5Aclose, str("H5Acreate2 ", name));
-  h5_check(H5Awrite(attribute.get(), mem_type, value), str("H5Awrite ", name));
-  attribute.close(str("H5Aclose ", name));
-  space.close(str("H5Sclose attribute ", name));
-}
-
 void write_snapshot_file(MPI_Comm comm, const fs::path& path, const PebbleSnapshot& snapshot,
                          const Slab& slab, long step, double time, bool with_rotation_angle) {
-  H5Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate (file access)");
-  h5_check(H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL), "H5Pset_fapl_mpio");
-  h5_check(H5Pset_coll_metadata_write(access.get(), true), "H5Pset_coll_metadata_write");
-  H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate (file access)");
+  h5::check(H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+  h5::check(H5Pset_coll_metadata_write(access.get(), true), "H5Pset_coll_metadata_write");
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
                 str("H5Fcreate ", path.string()));
-  H5Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate (transfer)");
-  h5_check(H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
+  Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate (transfer)");
+  h5::check(H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
 
   for (std::size_t i = 0; i < kFields.size(); ++i) {
     if (i != kAngleField || with_rotation_angle)
-      write_field(file.get(), transfer.get(), kFields[i], field_data(snapshot, i), slab);
+      h5::write_slab(file.get(), transfer.get(), kFields[i].name,
+                     kFields[i].is_gid ? h5::Type::kInt64 : h5::Type::kFloat64, kFields[i].width,
+                     field_data(snapshot, i), slab);
   }
   const std::int64_t step_value = step;
-  write_scalar_attribute(file.get(), "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &step_value);
-  write_scalar_attribute(file.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time);
+  h5::write_attribute(file.get(), "step", h5::Type::kInt64, &step_value);
+  h5::write_attribute(file.get(), "time", h5::Type::kFloat64, &time);
 
   transfer.close("H5Pclose (transfer)");
   file.close(str("H5Fclose ", path.string()));
@@ -243,29 +111,29 @@ std::pair<std::int64_t, bool> probe_snapshot(const fs::path& dir, const Snapshot
   const fs::path path = dir / relative;
   const std::string where = str("snapshot file ", path.string(), " (step ", entry.step, ")");
   if (!fs::is_regular_file(path)) throw core::InputError(where + " does not exist");
-  if (h5_check(H5Fis_hdf5(path.c_str()), "H5Fis_hdf5 " + path.string()) == 0)
+  if (h5::check(H5Fis_hdf5(path.c_str()), "H5Fis_hdf5 " + path.string()) == 0)
     throw core::InputError(where + " is not an HDF5 file");
-  H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                 "H5Fopen " + path.string());
   const auto has = [&](const char* name) {
-    return h5_check(H5Lexists(file.get(), name, H5P_DEFAULT), str("H5Lexists ", name)) > 0;
+    return h5::check(H5Lexists(file.get(), name, H5P_DEFAULT), str("H5Lexists ", name)) > 0;
   };
   for (const char* name : {"position", "radius", "velocity", "angular_velocity", "body_gid"})
     if (!has(name)) throw core::InputError(str(where, " has no dataset /", name));
-  if (h5_check(H5Aexists(file.get(), "step"), "H5Aexists step") == 0)
+  if (h5::check(H5Aexists(file.get(), "step"), "H5Aexists step") == 0)
     throw core::InputError(where + " has no step attribute");
-  H5Handle attribute(H5Aopen(file.get(), "step", H5P_DEFAULT), H5Aclose, "H5Aopen step");
+  Handle attribute(H5Aopen(file.get(), "step", H5P_DEFAULT), H5Aclose, "H5Aopen step");
   std::int64_t step = -1;
-  h5_check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &step), "H5Aread step");
+  h5::check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &step), "H5Aread step");
   attribute.close("H5Aclose step");
   if (step != entry.step) throw core::InputError(str(where, " holds step ", step));
 
-  H5Handle position(H5Dopen2(file.get(), "position", H5P_DEFAULT), H5Dclose, "H5Dopen2 position");
-  H5Handle space(H5Dget_space(position.get()), H5Sclose, "H5Dget_space position");
+  Handle position(H5Dopen2(file.get(), "position", H5P_DEFAULT), H5Dclose, "H5Dopen2 position");
+  Handle space(H5Dget_space(position.get()), H5Sclose, "H5Dget_space position");
   std::array<hsize_t, 2> extent = {0, 0};
-  if (h5_check(H5Sget_simple_extent_ndims(space.get()), "H5Sget_simple_extent_ndims") != 2)
+  if (h5::check(H5Sget_simple_extent_ndims(space.get()), "H5Sget_simple_extent_ndims") != 2)
     throw core::InputError(where + ": /position is not N×3");
-  h5_check(H5Sget_simple_extent_dims(space.get(), extent.data(), nullptr),
+  h5::check(H5Sget_simple_extent_dims(space.get(), extent.data(), nullptr),
            "H5Sget_simple_extent_dims position");
   if (extent[1] != 3) throw core::InputError(where + ": /position is not N×3");
   const bool has_angle = has("rotation_angle");
@@ -330,7 +198,7 @@ void SnapshotWriter::insert_grid(std::vector<Grid>& grids, Grid grid) {
 
 void SnapshotWriter::write(const PebbleSnapshot& snapshot, long step, double time) {
   const bool with_angle = agree_on_input(comm_, snapshot, step, time);
-  const Slab slab = find_slab(comm_, rank_, static_cast<std::int64_t>(snapshot.radius.size()));
+  const Slab slab = h5::find_slab(comm_, static_cast<std::int64_t>(snapshot.radius.size()));
   const std::string name = file_name(step);
   const fs::path final_path = out_dir_ / name;
   const fs::path partial_path = out_dir_ / (name + ".partial");

@@ -1,0 +1,124 @@
+#include "io/hdf5_util.hpp"
+
+#include <stdexcept>
+
+namespace dem::io::h5 {
+
+using core::str;
+
+void mpi_ok(int rc, const char* call) {
+  if (rc == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  if (MPI_Error_string(rc, text, &length) != MPI_SUCCESS) length = 0;
+  throw std::runtime_error(str(call, " failed: ", std::string(text, length)));
+}
+
+namespace {
+
+// Keeps the outermost (API) and innermost (cause) record of the HDF5 error stack.
+herr_t keep_h5_error(unsigned depth, const H5E_error2_t* record, void* client) {
+  auto* ends = static_cast<std::pair<std::string, std::string>*>(client);
+  const std::string text = str(record->func_name, ": ", record->desc);
+  if (depth == 0) ends->first = text;
+  ends->second = text;
+  return 0;
+}
+
+}  // namespace
+
+void throw_h5(const std::string& call) {
+  std::pair<std::string, std::string> ends;
+  if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_h5_error, &ends) < 0) ends = {};
+  std::string message = str(call, " failed");
+  if (!ends.first.empty()) message += str(" (", ends.first, "; cause: ", ends.second, ")");
+  throw std::runtime_error(message);
+}
+
+Slab find_slab(MPI_Comm comm, std::int64_t local) {
+  int rank = 0;
+  mpi_ok(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
+  Slab slab{0, 0, local};
+  mpi_ok(MPI_Exscan(&local, &slab.offset, 1, MPI_INT64_T, MPI_SUM, comm), "MPI_Exscan");
+  if (rank == 0) slab.offset = 0;  // MPI leaves rank 0's result undefined
+  mpi_ok(MPI_Allreduce(&local, &slab.total, 1, MPI_INT64_T, MPI_SUM, comm), "MPI_Allreduce");
+  return slab;
+}
+
+hid_t file_type(Type t) {
+  switch (t) {
+    case Type::kFloat64: return H5T_IEEE_F64LE;
+    case Type::kInt64: return H5T_STD_I64LE;
+    case Type::kInt32: return H5T_STD_I32LE;
+    case Type::kUint8: return H5T_STD_U8LE;
+  }
+  return H5T_IEEE_F64LE;
+}
+
+hid_t memory_type(Type t) {
+  switch (t) {
+    case Type::kFloat64: return H5T_NATIVE_DOUBLE;
+    case Type::kInt64: return H5T_NATIVE_INT64;
+    case Type::kInt32: return H5T_NATIVE_INT32;
+    case Type::kUint8: return H5T_NATIVE_UINT8;
+  }
+  return H5T_NATIVE_DOUBLE;
+}
+
+void write_slab(hid_t parent, hid_t transfer, const std::string& name, Type type, int width,
+                const void* data, const Slab& slab) {
+  const int dims = width == 1 ? 1 : 2;
+  const auto w = static_cast<hsize_t>(width);
+  const std::array<hsize_t, 2> extent = {static_cast<hsize_t>(slab.total), w};
+  const std::array<hsize_t, 2> start = {static_cast<hsize_t>(slab.offset), 0};
+  const std::array<hsize_t, 2> count = {static_cast<hsize_t>(slab.local), w};
+  Handle file_space(H5Screate_simple(dims, extent.data(), nullptr), H5Sclose,
+                    "H5Screate_simple " + name);
+  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type(type), file_space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, "H5Dcreate2 " + name);
+  if (slab.total > 0) {  // an empty dataset has no storage to write to (same on every rank)
+    Handle mem_space(H5Screate_simple(dims, count.data(), nullptr), H5Sclose,
+                     "H5Screate_simple (memory) " + name);
+    if (slab.local > 0) {
+      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
+                                count.data(), nullptr),
+            "H5Sselect_hyperslab " + name);
+    } else {
+      check(H5Sselect_none(file_space.get()), "H5Sselect_none " + name);
+      check(H5Sselect_none(mem_space.get()), "H5Sselect_none (memory) " + name);
+    }
+    static const std::int64_t kNothing = 0;  // HDF5 1.10 rejects a null buffer even when empty
+    check(H5Dwrite(dataset.get(), memory_type(type), mem_space.get(), file_space.get(), transfer,
+                   data != nullptr ? data : &kNothing),
+          "H5Dwrite " + name);
+    mem_space.close("H5Sclose (memory) " + name);
+  }
+  dataset.close("H5Dclose " + name);
+  file_space.close("H5Sclose " + name);
+}
+
+void write_attribute(hid_t object, const char* name, Type type, const void* value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, str("H5Screate attribute ", name));
+  Handle attribute(H5Acreate2(object, name, file_type(type), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose, str("H5Acreate2 ", name));
+  check(H5Awrite(attribute.get(), memory_type(type), value), str("H5Awrite ", name));
+  attribute.close(str("H5Aclose ", name));
+  space.close(str("H5Sclose attribute ", name));
+}
+
+void write_string_attribute(hid_t object, const char* name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
+  check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), "H5Tset_size");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "H5Tset_strpad");
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, str("H5Screate attribute ", name));
+  Handle attribute(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose, str("H5Acreate2 ", name));
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attribute.get(), type.get(), padded.data()), str("H5Awrite ", name));
+  attribute.close(str("H5Aclose ", name));
+  space.close(str("H5Sclose attribute ", name));
+  type.close("H5Tclose");
+}
+
+}  // namespace dem::io::h5
