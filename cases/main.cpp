@@ -1,6 +1,8 @@
-// The `dem` executable: `dem run CASE.toml [--out DIR] [--set key=value ...]` and
-// `dem check CASE.toml` (DESIGN.md "Command line"). Exit codes: 0 success, 2 bad input
-// (config, mesh, data file, command line), 1 runtime fault.
+// The `dem` executable (DESIGN.md "Command line"):
+//   dem run CASE.toml [--out DIR] [--set key=value ...] [--restart FILE|latest] [--walltime S]
+//   dem check CASE.toml        dem info CHECKPOINT.h5
+// Exit codes: 0 success (also a run stopped at a checkpoint to be continued), 2 bad input
+// (config, mesh, data file, checkpoint, command line), 1 runtime fault.
 #include <mpi.h>
 
 #include <cstdio>
@@ -21,9 +23,22 @@ int run_main(int argc, char** argv, int rank) {
   run->add_option("--out", options.out_dir, "output folder (default out/<case name>)");
   run->add_option("--set", options.overrides, "override a config value: key=value (repeatable)");
   run->add_flag("--quiet", options.quiet, "no progress lines");
+  run->add_option("--restart", options.restart,
+                  "continue from a checkpoint file, or 'latest' (the newest in OUT/checkpoints)");
+  run->add_flag("--allow-config-change", options.allow_config_change,
+                "restart even if the config (outside [output]) changed since the checkpoint");
+  run->add_option("--walltime", options.walltime,
+                  "wall-time budget in seconds: checkpoint and exit 0 before it runs out")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--stop-at-step", options.stop_at_step,
+                  "checkpoint and exit 0 after this global step")
+      ->check(CLI::NonNegativeNumber);
   CLI::App* check = app.add_subcommand("check", "validate a case and print its parameters");
   check->add_option("case", options.config_path, "case file (TOML)")->required();
   check->add_option("--set", options.overrides, "override a config value: key=value (repeatable)");
+  std::string checkpoint_file;
+  CLI::App* info = app.add_subcommand("info", "show what a checkpoint file holds");
+  info->add_option("checkpoint", checkpoint_file, "checkpoint file (HDF5)")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,6 +47,7 @@ int run_main(int argc, char** argv, int rank) {
   }
   try {
     if (run->parsed()) dem::cases::run_case(options, MPI_COMM_WORLD);
+    else if (info->parsed()) dem::cases::print_checkpoint_info(checkpoint_file, MPI_COMM_WORLD);
     else dem::cases::check_case(options, MPI_COMM_WORLD);
   } catch (const dem::core::InputError& e) {
     if (rank == 0) std::fprintf(stderr, "dem: input error: %s\n", e.what());

@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cases/case_builder.hpp"
+#include "cases/checkpointing.hpp"
 #include "cases/reports.hpp"
 #include "cases/stage_loop.hpp"
 #include "cases/snapshots.hpp"
 #include "cases/summary.hpp"
 #include "io/case_config.hpp"
+#include "io/checkpoint.hpp"
 #include "parallel/mpi_collectives.hpp"
 #include "parallel/mpi_halo.hpp"
 #include "parallel/single_rank_halo.hpp"
@@ -42,11 +44,13 @@ double planned_reach(const io::CaseConfig& c, const core::State& s, core::Collec
   return std::max(par::interaction_reach(s, col), 2.0 * col.max(r_max * growth) + s.skin);
 }
 
+// extra_reach: a restarted run's first lists need one skin more (core::rebuild_for_restart).
 std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
-                                      const io::CaseConfig& c, const core::State& state) {
+                                      const io::CaseConfig& c, const core::State& state,
+                                      double extra_reach) {
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const io::DecompositionConfig& d = c.decomposition;
-  const double reach = planned_reach(c, state, col);
+  const double reach = planned_reach(c, state, col) + extra_reach;
   par::InitialSplit split = par::InitialSplit::metis();
   if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
   if (d.method == "bricks") split = par::InitialSplit::bricks();
@@ -68,15 +72,48 @@ struct Prepared {
   std::unique_ptr<core::Halo> halo;
   std::vector<TemplateReport> templates;
   std::vector<Selection> selections;
+  std::filesystem::path out;
+  bool restarted = false;
+  std::filesystem::path checkpoint;  // the file restarted from
+  io::CaseProgress progress;         // of the checkpoint
+  std::vector<std::string> warnings;
 };
+
+// Replaces the state built from the config by the checkpoint's.
+void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
+             core::RebuildReference& reference) {
+  p.checkpoint = o.restart == "latest" ? io::latest_checkpoint(p.out / "checkpoints")
+                                       : std::filesystem::path(o.restart);
+  io::CheckpointExpectation expect{p.config.name, p.config.config_hash, o.allow_config_change,
+                                   {}, col.rank() == 0};
+  for (const io::StageConfig& st : p.config.stages) expect.stage_names.push_back(st.name);
+  p.progress = io::read_checkpoint(p.checkpoint, expect, p.state, reference, p.warnings);
+  std::vector<std::string> names;
+  for (const Selection& sel : p.selections) names.push_back(sel.name);
+  if (names != p.progress.selection_names)
+    throw InputError(str("checkpoint ", p.checkpoint.string(),
+                         ": its selections differ from the config's"));
+  for (std::size_t k = 0; k < p.selections.size(); ++k)
+    p.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
+                                p.progress.selection_gids[k].end());
+  p.restarted = true;
+}
 
 Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
   if (!o.out_dir.empty() && std::filesystem::exists(o.out_dir) &&
       !std::filesystem::is_directory(o.out_dir))
     throw InputError(str("--out ", o.out_dir, ": exists and is not a directory"));
-  Prepared p{io::read_case_config(o.config_path, o.overrides), {}, nullptr, {}, {}};
+  Prepared p;
+  p.config = io::read_case_config(o.config_path, o.overrides);
+  p.out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
   p.state = build_state(p.config, &p.templates, &p.selections);
-  p.halo = make_halo(comm, col, p.config, p.state);
+  core::RebuildReference reference;
+  if (!o.restart.empty()) restore(p, o, col, reference);
+  p.halo = make_halo(comm, col, p.config, p.state, p.restarted ? p.state.skin : 0.0);
+  if (p.restarted) {
+    core::rebuild_for_restart(p.state, *p.halo, col, reference);
+    return p;
+  }
   core::rebuild(p.state, *p.halo, col);
   if (!p.config.dt_auto && p.config.dt > p.state.dt_critical && !p.config.allow_dt_above_critical)
     throw InputError(str(p.config.dt_where, ": key 'numerics.dt' = ", p.config.dt,
@@ -84,6 +121,35 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
                          " s (PFC rule sqrt(m/k) over the initial contacts); lower it, use "
                          "dt = \"auto\", or set numerics.allow_dt_above_critical = true"));
   return p;
+}
+
+// Rank 0, before the run writes anything: results of an earlier run in the folder go (a fresh
+// run also removes its checkpoints, which no longer match what the folder will hold).
+void clear_old_outputs(const Prepared& p, bool verbose) {
+  namespace fs = std::filesystem;
+  fs::create_directories(p.out);
+  // A summary of an earlier run must not sit next to this run's series (it is rewritten at the
+  // end, atomically); the done marker likewise.
+  fs::remove(p.out / "summary.json");
+  fs::remove(p.out / "done");
+  const fs::path dir = p.out / "checkpoints";
+  if (p.restarted || !fs::is_directory(dir)) return;
+  int removed = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("checkpoint_", 0) == 0 || e.path().filename() == "latest")
+      removed += fs::remove(e.path()) ? 1 : 0;
+  if (verbose && removed > 0)
+    std::printf("starting afresh: removed %d checkpoint file(s) of an earlier run from %s "
+                "(use --restart latest to continue a run instead)\n",
+                removed, dir.string().c_str());
+}
+
+// The snapshots the interrupted run had written up to its checkpoint, where they still are.
+std::vector<io::SnapshotEntry> surviving_snapshots(const Prepared& p) {
+  std::vector<io::SnapshotEntry> kept;
+  for (const io::SnapshotEntry& e : p.progress.snapshots)
+    if (e.step <= p.state.step && std::filesystem::is_regular_file(p.out / e.file)) kept.push_back(e);
+  return kept;
 }
 
 }  // namespace
@@ -102,55 +168,97 @@ void check_case(const RunOptions& o, MPI_Comm comm) {
 
 void run_case(const RunOptions& o, MPI_Comm comm) {
   const auto start = std::chrono::steady_clock::now();
+  install_checkpoint_signals();
   par::MpiCollectives col(comm);
   Prepared p = prepare(o, comm, col);
   core::Halo& halo = *p.halo;
   const bool root = col.rank() == 0;
-  const std::filesystem::path out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
+  const bool verbose = root && !o.quiet;
+  const std::filesystem::path& out = p.out;
   if (root) {
-    std::filesystem::create_directories(out);
-    // A summary of an earlier run must not sit next to this run's series (it is rewritten at
-    // the end, atomically).
-    std::filesystem::remove(out / "summary.json");
+    clear_old_outputs(p, verbose);
+    for (const std::string& w : p.warnings) std::fprintf(stderr, "dem: warning: %s\n", w.c_str());
   }
   MPI_Barrier(comm);
 
   io::SeriesWriter series;
-  series.open(out / "series.csv", series_columns(p.state, p.selections), root);
+  const std::vector<std::string> columns = series_columns(p.state, p.selections);
+  if (p.restarted) {
+    const std::string note = series.resume(out / "series.csv", columns, root, p.state.step);
+    if (root && !note.empty()) std::fprintf(stderr, "dem: warning: %s\n", note.c_str());
+  } else {
+    series.open(out / "series.csv", columns, root);
+  }
   std::unique_ptr<io::SnapshotWriter> snapshots;
-  if (p.config.output.snapshots) snapshots = std::make_unique<io::SnapshotWriter>(comm, out);
+  if (p.config.output.snapshots) {
+    snapshots = std::make_unique<io::SnapshotWriter>(comm, out);
+    if (p.restarted) snapshots->adopt_existing(surviving_snapshots(p));
+  }
+  CheckpointControl checkpoints(p.config.output, {o.walltime, o.stop_at_step}, out / "checkpoints",
+                                start);
   core::StageTimers timers;
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
-  RunContext run{p.config, p.state, halo, col, timers, series, snapshots.get(), root && !o.quiet,
-                 p.selections, {}};
+  RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
+                 p.selections, {}, &checkpoints, {}, 0.0, 1};
+  if (p.restarted) {
+    run.selection_rows = p.progress.selection_rows;
+    for (const io::CompletedStage& c : p.progress.completed)
+      run.completed.push_back({c.name, c.steps, c.time, c.wall_seconds, c.end_reason, c.final});
+    run.wall_seconds_before = p.progress.wall_seconds;
+    run.jobs = p.progress.jobs + 1;
+  }
   if (run.verbose)
     std::printf("case %s: %lld bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
                 p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
-  if (run.verbose)
+  if (run.verbose && p.restarted)
+    std::printf("restarted from %s: step %lld, t = %.6g s, stage %lld '%s' (%lld steps done), "
+                "job %lld\n",
+                p.checkpoint.string().c_str(), static_cast<long long>(p.state.step), p.state.time,
+                static_cast<long long>(p.progress.stage), p.progress.stage_name.c_str(),
+                static_cast<long long>(p.progress.stage_steps), static_cast<long long>(run.jobs));
+  if (run.verbose && !p.restarted)
     for (const TemplateReport& r : p.templates)
       std::printf("template %s (%s): %d pebbles, union/mass volume %.4f, max surface deviation "
                   "%.3g of the equivalent radius, built in %.2f s\n",
                   r.name.c_str(), r.source.c_str(), r.pebbles, r.union_volume / r.mass_volume,
                   r.max_surface_deviation_relative, r.seconds);
-  write_snapshot(run);
-  std::vector<StageResult> results;
-  for (const io::StageConfig& stage : p.config.stages) {
-    results.push_back(run_stage(run, stage));
-    const StageResult& r = results.back();
+  if (!p.restarted) write_snapshot(run);
+  const std::size_t first = p.restarted ? static_cast<std::size_t>(p.progress.stage) : 0;
+  for (std::size_t k = first; k < p.config.stages.size(); ++k) {
+    StageResult resume;
+    const bool resuming = p.restarted && k == first && p.progress.stage_steps > 0;
+    if (resuming)
+      resume = {p.progress.stage_name, p.progress.stage_steps, p.progress.stage_time,
+                p.progress.stage_wall_seconds, "", {}};
+    const StageResult r = run_stage(run, k, resuming ? &resume : nullptr);
+    if (r.end_reason == "interrupted") {
+      if (root)
+        std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s\n"
+                    "dem: continue with: dem run %s --out %s --restart latest\n",
+                    static_cast<long long>(p.state.step), r.name.c_str(),
+                    checkpoints.stop_reason().c_str(),
+                    io::latest_checkpoint(checkpoints.dir()).string().c_str(),
+                    o.config_path.c_str(), out.string().c_str());
+      return;
+    }
+    run.completed.push_back(r);
     if (run.verbose)
       std::printf("[%s] done: %lld steps, %.6g s simulated, %.2f s wall, ended by %s, ratio %.3g\n",
                   r.name.c_str(), static_cast<long long>(r.steps), r.time, r.wall_seconds,
                   r.end_reason.c_str(), r.final.unbalanced_ratio);
+    if (p.config.output.checkpoint_at_stage_end) checkpoints.write(run, k + 1, nullptr);
   }
   write_snapshot(run);
   const double wall_seconds =
+      run.wall_seconds_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   struct rusage usage {};
   getrusage(RUSAGE_SELF, &usage);
   const std::int64_t rss_kb = col.sum(usage.ru_maxrss);
-  nlohmann::json summary =
-      make_summary(p.config, p.state, results, timers, col, wall_seconds, rss_kb, halo.stats());
+  nlohmann::json summary = make_summary(p.config, p.state, run.completed, timers, col,
+                                        wall_seconds, rss_kb, halo.stats());
+  summary["jobs"] = run.jobs;
   summary["templates"] = templates_json(p.templates);
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
@@ -162,8 +270,17 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   }
   if (root) {
     io::write_json_atomically(out / "summary.json", summary);
+    // The done marker (cluster/ job chains stop on it): the case finished, summary.json is final.
+    io::write_json_atomically(out / "done", {{"state_hash", summary["state_hash"]},
+                                             {"step", p.state.step}, {"jobs", run.jobs}});
     if (run.verbose) print_timer_table(summary);
   }
+}
+
+void print_checkpoint_info(const std::string& file, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) std::printf("%s", io::describe_checkpoint(file).c_str());
 }
 
 }  // namespace dem::cases

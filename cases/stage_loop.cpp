@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cases/case_builder.hpp"
+#include "cases/checkpointing.hpp"
 #include "cases/snapshots.hpp"
 #include "core/forces.hpp"
 
@@ -14,7 +15,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void apply_stage(RunContext& run, const io::StageConfig& stage) {
+// The stage's settings: what a restart in the middle of the stage sets again.
+void apply_stage_settings(RunContext& run, const io::StageConfig& stage) {
   core::State& s = run.state;
   s.materials = stage_materials(run.config, stage);
   s.laws.build(s.materials, s.pair_overrides);
@@ -25,13 +27,18 @@ void apply_stage(RunContext& run, const io::StageConfig& stage) {
     s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second
                                                             : run.config.walls[w].velocity;
   }
+  // No wall is force-controlled yet: reactions are reduced only for output (series, summary).
+  s.wall_reactions_every_step = false;
+}
+
+// What happens once as the stage begins: actions on bodies, clump replacement, a rebuild.
+void begin_stage(RunContext& run, const io::StageConfig& stage) {
+  core::State& s = run.state;
   apply_selection_actions(s, run.selections, stage);
   if (!stage.replace.template_name.empty())
     core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),
                                       clump_match(stage.replace), stage.replace.seed);
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
-  // No wall is force-controlled yet: reactions are reduced only for output (series, summary).
-  s.wall_reactions_every_step = false;
 }
 
 // Time, then the force and mean centre of every selection (a collective).
@@ -57,13 +64,14 @@ void write_series_row(RunContext& run, const core::Measures& m) {
   run.series.row(row);
 }
 
+// steps_now: steps of the stage in this job (a restarted job continues a stage); seconds: its wall.
 void print_progress(const RunContext& run, const io::StageConfig& stage, std::int64_t steps,
-                    double stage_time, double seconds, double ratio) {
-  const double rate = seconds > 0.0 ? steps / seconds : 0.0;
+                    std::int64_t steps_now, double stage_time, double seconds, double ratio) {
+  const double rate = seconds > 0.0 ? steps_now / seconds : 0.0;
   double fraction = 0.0;
   if (stage.max_steps > 0) fraction = std::max(fraction, double(steps) / stage.max_steps);
   if (stage.max_time > 0.0) fraction = std::max(fraction, stage_time / stage.max_time);
-  const double eta = fraction > 0.0 ? seconds * (1.0 - fraction) / fraction : 0.0;
+  const double eta = rate > 0.0 && fraction > 0.0 ? steps * (1.0 - fraction) / fraction / rate : 0.0;
   std::printf("[%s] step %lld  t = %.6g s  %.0f steps/s  ratio %.3g  ETA %.0f s (upper bound)\n",
               stage.name.c_str(), static_cast<long long>(run.state.step), run.state.time, rate,
               ratio, eta);
@@ -84,13 +92,20 @@ std::vector<std::string> series_columns(const core::State& s,
   return c;
 }
 
-StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
+StageResult run_stage(RunContext& run, std::size_t index, const StageResult* resume) {
+  const io::StageConfig& stage = run.config.stages[index];
   core::State& s = run.state;
-  apply_stage(run, stage);
+  apply_stage_settings(run, stage);
+  if (!resume) begin_stage(run, stage);
   if (run.selection_rows.empty() && !run.selections.empty())  // the initial state, once
     run.selection_rows.push_back(selection_row(run));
   StageResult result;
   result.name = stage.name;
+  if (resume) {
+    result.steps = resume->steps;
+    result.time = resume->time;
+  }
+  const double wall_before = resume ? resume->wall_seconds : 0.0;
   const auto start = Clock::now();
   auto last_print = start;
   const io::OutputConfig& out = run.config.output;
@@ -123,16 +138,28 @@ StageResult run_stage(RunContext& run, const io::StageConfig& stage) {
       result.end_reason = "max_time";
       break;
     }
+    if (run.checkpoints) {
+      const auto action = run.checkpoints->after_step(s, run.collectives);
+      if (action != CheckpointControl::Action::kNone) {
+        result.wall_seconds =
+            wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+        run.checkpoints->write(run, index, &result);
+        if (action == CheckpointControl::Action::kWriteAndStop) {
+          result.end_reason = "interrupted";
+          return result;
+        }
+      }
+    }
     if (run.verbose) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_print).count() >= out.progress_seconds) {
-        print_progress(run, stage, result.steps, result.time,
-                       std::chrono::duration<double>(now - start).count(), ratio);
+        print_progress(run, stage, result.steps, result.steps - (resume ? resume->steps : 0),
+                       result.time, std::chrono::duration<double>(now - start).count(), ratio);
         last_print = now;
       }
     }
   }
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
   core::reduce_wall_reactions(s, run.collectives);
   result.final = core::measure(s, run.collectives);
   run.series.flush();

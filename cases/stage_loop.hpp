@@ -3,6 +3,8 @@
 // progress lines on the way. Stop decisions use only exactly reduced quantities, so they happen
 // at the same step on any rank count.
 #pragma once
+#include <mpi.h>
+
 #include <string>
 
 #include "cases/selections.hpp"
@@ -19,11 +21,14 @@ struct StageResult {
   std::int64_t steps = 0;
   double time = 0.0;
   double wall_seconds = 0.0;
-  std::string end_reason;  // "stop_ratio", "max_steps", "max_time"
+  std::string end_reason;  // "stop_ratio", "max_steps", "max_time"; "interrupted": to continue
   core::Measures final;
 };
 
+class CheckpointControl;
+
 struct RunContext {
+  MPI_Comm comm;
   const io::CaseConfig& config;
   core::State& state;
   core::Halo& halo;
@@ -35,9 +40,16 @@ struct RunContext {
   const std::vector<Selection>& selections;
   // Per series row: time, then per selection force (3) and mean centre (3); for the reports.
   std::vector<std::vector<double>> selection_rows;
+  CheckpointControl* checkpoints = nullptr;  // null: none (dem check)
+  std::vector<StageResult> completed;        // stages finished, before a restart too
+  double wall_seconds_before = 0.0;          // wall time of the jobs before a restart
+  std::int64_t jobs = 1;                     // this job's number in the run
 };
 
-StageResult run_stage(RunContext& run, const io::StageConfig& stage);
+// Runs stage number `index` of the config. resume: the stage's progress when a restarted run
+// continues it (its set-up, e.g. clump replacement and selection actions, was done already);
+// null: the stage begins. Returns with end_reason "interrupted" when a checkpoint stop came.
+StageResult run_stage(RunContext& run, std::size_t index, const StageResult* resume = nullptr);
 std::vector<std::string> series_columns(const core::State& state,
                                         const std::vector<Selection>& selections);
 

@@ -140,7 +140,11 @@ double estimate_critical_dt(const State& s, Collectives& collectives) {
   return collectives.min(dt);
 }
 
-void rebuild(State& s, Halo& halo, Collectives& collectives) {
+namespace {
+
+// Migration, ghosts and every list of a rebuild, with contact histories carried over; candidate
+// pairs and wall entries within `list_skin`.
+void rebuild_lists(State& s, Halo& halo, double list_skin) {
   const bool had_lists = !s.pairs.first.empty();
   if (had_lists) {
     s.carried_histories = save_histories(s.pairs, s.pebbles);
@@ -163,14 +167,20 @@ void rebuild(State& s, Halo& halo, Collectives& collectives) {
   sort_owned_bodies(s);
   halo.exchange_ghosts(s);
   layout_pebbles(s.pebbles, s.bodies, s.templates);
-  build_pair_list(s.pairs, s.pebbles, s.skin, s.grid);
+  build_pair_list(s.pairs, s.pebbles, list_skin, s.grid);
   build_gather_lists(s.pairs, s.pebbles, s.bodies.n_owned);
   build_bond_list(s.bonds, s.pebbles, s.pairs, s.bodies.n_owned, s.bond_models, s.faults);
-  build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, s.skin);
+  build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, list_skin);
   restore_histories(s.pairs, s.pebbles, s.carried_histories);
   restore_wall_histories(s.wall_contacts, s.pebbles, std::move(s.carried_wall_histories));
   s.carried_histories.clear();
   s.carried_wall_histories.clear();
+}
+
+}  // namespace
+
+void rebuild(State& s, Halo& halo, Collectives& collectives) {
+  rebuild_lists(s, halo, s.skin);
   s.pebble_x_rebuild.assign(s.pebbles.x.begin(), s.pebbles.x.begin() + s.pebbles.n_owned);
   for (Wall& w : s.walls) w.mark_rebuild();
   s.dt_critical = estimate_critical_dt(s, collectives);
@@ -182,6 +192,28 @@ void rebuild(State& s, Halo& halo, Collectives& collectives) {
   if (s.dt_prev == 0.0) s.dt_prev = s.dt;
   s.force_rebuild = false;
   ++s.rebuilds;
+}
+
+void rebuild_for_restart(State& s, Halo& halo, Collectives& collectives,
+                         const RebuildReference& reference) {
+  // Since the last rebuild of the interrupted run each pebble and wall moved at most skin/2, and
+  // they may move skin/2 more before the next one: lists with twice the skin hold every contact
+  // until then (the halo's reach must be one skin wider for the first ghost exchange).
+  rebuild_lists(s, halo, 2.0 * s.skin);
+  const PebbleStore& pb = s.pebbles;
+  s.pebble_x_rebuild.resize(pb.n_owned);
+  bool missing = false;
+  for (std::size_t i = 0; i < pb.n_owned; ++i) {
+    const auto it = std::lower_bound(reference.key.begin(), reference.key.end(), pb.key[i]);
+    if (it == reference.key.end() || *it != pb.key[i]) {
+      missing = true;
+      break;
+    }
+    s.pebble_x_rebuild[i] = reference.x[it - reference.key.begin()];
+  }
+  if (collectives.any(missing))
+    throw InvariantError("restart: a pebble has no position at the last rebuild in the checkpoint");
+  s.force_rebuild = false;
 }
 
 void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers) {

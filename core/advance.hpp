@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <string_view>
+#include <vector>
 
 #include "core/interfaces.hpp"
 #include "core/state.hpp"
@@ -27,6 +28,20 @@ struct StageTimers {
 };
 
 void rebuild(State& state, Halo& halo, Collectives& collectives);
+
+// The positions of the owned pebbles at the last neighbour rebuild, sorted by pebble key: what a
+// restarted run needs so that its next rebuild happens at the same step as if it had never
+// stopped (the rebuild decision compares against them).
+struct RebuildReference {
+  std::vector<std::int64_t> key;
+  std::vector<Vec3> x;
+};
+// The first rebuild of a run restarted from a checkpoint: migration, ghosts, lists (with twice
+// the skin, see advance.cpp) and the checkpoint's histories, but the time step, the wall marks
+// and the rebuild reference stay as the checkpoint left them (restored before the call). So the
+// trajectory does not depend on when, or whether, checkpoints were written.
+void rebuild_for_restart(State& state, Halo& halo, Collectives& collectives,
+                         const RebuildReference& reference);
 void advance(State& state, Halo& halo, Collectives& collectives, StageTimers& timers);
 // Critical time step estimate (MODELS.md g.1, PFC rule) from the current candidate pairs and wall
 // entries: min over bodies of sqrt(m / k_tran) and sqrt(I / k_rot); global (exact min).

@@ -144,6 +144,11 @@ struct OutputConfig {
   std::int64_t snapshot_interval = 0;  // 0: only the final snapshot
   double progress_seconds = 5.0;
   bool snapshots = true;
+  // Checkpoints (docs/CONFIG.md [output]); signals and --walltime always write one.
+  std::int64_t checkpoint_interval = 0;  // steps; 0: off
+  double checkpoint_seconds = 0.0;       // wall seconds between checkpoints; 0: off
+  bool checkpoint_at_stage_end = true;
+  std::int64_t checkpoint_keep = 2;      // complete checkpoints kept
 };
 
 struct DecompositionConfig {
@@ -155,6 +160,9 @@ struct DecompositionConfig {
 struct CaseConfig {
   std::string file;  // the config path as given
   std::string name;
+  // Hash of the config with the --set values applied, [output] left out; a checkpoint records it
+  // and a restart with another refuses (io/checkpoint.hpp).
+  std::string config_hash;
   std::uint64_t seed = 1;
   bool dt_auto = true;
   double dt = 0.0;

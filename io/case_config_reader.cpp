@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <filesystem>
 #include <fstream>
@@ -148,6 +149,27 @@ void read_report(const TomlTable& root, CaseConfig& c);
 
 }  // namespace
 
+namespace {
+
+// FNV-1a (64 bit) of the config as toml++ writes it back, [output] left out: what a checkpoint's
+// restart must agree with (outputs may change between jobs, the physics may not).
+std::string physics_hash(const toml::table& root) {
+  toml::table copy = root;
+  copy.erase("output");
+  std::ostringstream text;
+  text << copy;
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char ch : text.str()) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+}  // namespace
+
 CaseConfig read_case_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (!std::filesystem::is_regular_file(path))
     throw InputError(str(path, ": cannot open the case file (no such file)"));
@@ -162,6 +184,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
   for (const std::string& o : overrides) apply_override(root, o, *sources);
   CaseConfig c;
   c.file = path;
+  c.config_hash = physics_hash(root);
   const TomlTable top(root, path, "", sources);
   if (auto t = top.table("case")) {
     c.name = t->string("name", std::filesystem::path(path).stem().string());
@@ -226,6 +249,14 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     c.output.progress_seconds = t->number("progress_seconds", 5.0);
     t->require(c.output.progress_seconds > 0.0, "progress_seconds", "must be > 0");
     c.output.snapshots = t->boolean("snapshots", true);
+    c.output.checkpoint_interval = t->integer("checkpoint_interval", 0);
+    t->require(c.output.checkpoint_interval >= 0, "checkpoint_interval", "must be >= 0 (steps; 0: off)");
+    c.output.checkpoint_seconds = t->number("checkpoint_seconds", 0.0);
+    t->require(c.output.checkpoint_seconds >= 0.0, "checkpoint_seconds",
+               "must be >= 0 (wall seconds; 0: off)");
+    c.output.checkpoint_at_stage_end = t->boolean("checkpoint_at_stage_end", true);
+    c.output.checkpoint_keep = t->integer("checkpoint_keep", 2);
+    t->require(c.output.checkpoint_keep >= 1, "checkpoint_keep", "must be >= 1");
     t->finish();
   }
   if (auto t = top.table("decomposition")) {

@@ -1,6 +1,8 @@
 #include "io/run_outputs.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/errors.hpp"
 
@@ -14,8 +16,50 @@ void SeriesWriter::open(const std::filesystem::path& path, const std::vector<std
   out_.open(path, std::ios::trunc);
   if (!out_) throw core::RuntimeFault(core::str("cannot write ", path.string()));
   out_.precision(17);
-  for (std::size_t k = 0; k < columns.size(); ++k) out_ << (k ? "," : "") << columns[k];
-  out_ << '\n';
+  out_ << header(columns) << '\n';
+}
+
+std::string SeriesWriter::header(const std::vector<std::string>& columns) const {
+  std::string text;
+  for (std::size_t k = 0; k < columns.size(); ++k) text += (k ? "," : "") + columns[k];
+  return text;
+}
+
+std::string SeriesWriter::resume(const std::filesystem::path& path,
+                                 const std::vector<std::string>& columns, bool active,
+                                 std::int64_t last_step) {
+  if (!active) {
+    open(path, columns, false);
+    return "";
+  }
+  columns_ = columns.size();
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != header(columns)) {
+    open(path, columns, true);
+    return core::str(path.string(), in ? " has other columns" : " is missing",
+                     ": the series starts again at the restart");
+  }
+  std::vector<std::string> kept{line};
+  while (std::getline(in, line) && !in.eof()) {  // the last line may be cut short: only whole ones
+    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != columns_) break;
+    if (std::strtod(line.c_str(), nullptr) > static_cast<double>(last_step)) break;
+    kept.push_back(line);
+  }
+  in.close();
+  const std::filesystem::path tmp = path.string() + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    for (const std::string& k : kept) out << k << '\n';
+    out.flush();
+    if (!out) throw core::RuntimeFault(core::str("cannot write ", tmp.string()));
+  }
+  std::filesystem::rename(tmp, path);
+  active_ = true;
+  out_.open(path, std::ios::app);
+  if (!out_) throw core::RuntimeFault(core::str("cannot write ", path.string()));
+  out_.precision(17);
+  return "";
 }
 
 void SeriesWriter::row(const std::vector<double>& values) {

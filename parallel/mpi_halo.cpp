@@ -4,7 +4,9 @@
 #include <cstring>
 #include <type_traits>
 
+#include "parallel/body_record.hpp"
 #include "parallel/mpi_check.hpp"
+#include "parallel/record_exchange.hpp"
 
 namespace dem::par {
 
@@ -13,135 +15,10 @@ using core::str;
 
 namespace {
 
-// Everything a body carries from rank to rank (POD, sent as bytes).
-struct BodyRecord {
-  core::Gid gid;
-  double x[3], q[4], v[3], w[3], angmom[3], inertia[3], f_applied[3], t_applied[3];
-  double mass, scale;
-  std::int32_t tmpl, material;
-  std::uint8_t dof;
-};
-static_assert(std::is_trivially_copyable_v<BodyRecord>);
-
 // The part of a ghost refreshed every step.
 struct GhostState {
   double x[3], q[4], v[3], w[3];
 };
-
-BodyRecord pack(const core::BodyStore& b, std::size_t i) {
-  BodyRecord r{};
-  r.gid = b.gid[i];
-  for (int c = 0; c < 3; ++c) {
-    r.x[c] = b.x[i][c];
-    r.v[c] = b.v[i][c];
-    r.w[c] = b.w[i][c];
-    r.angmom[c] = b.angmom[i][c];
-    r.inertia[c] = b.inertia[i][c];
-    r.f_applied[c] = b.f_applied[i][c];
-    r.t_applied[c] = b.t_applied[i][c];
-  }
-  r.q[0] = b.q[i].w(), r.q[1] = b.q[i].x(), r.q[2] = b.q[i].y(), r.q[3] = b.q[i].z();
-  r.mass = b.mass[i];
-  r.scale = b.scale[i];
-  r.tmpl = b.tmpl[i];
-  r.material = b.material[i];
-  r.dof = b.dof[i];
-  return r;
-}
-
-void unpack(core::BodyStore& b, std::size_t i, const BodyRecord& r) {
-  b.gid[i] = r.gid;
-  b.x[i] = Vec3(r.x[0], r.x[1], r.x[2]);
-  b.v[i] = Vec3(r.v[0], r.v[1], r.v[2]);
-  b.w[i] = Vec3(r.w[0], r.w[1], r.w[2]);
-  b.angmom[i] = Vec3(r.angmom[0], r.angmom[1], r.angmom[2]);
-  b.inertia[i] = Vec3(r.inertia[0], r.inertia[1], r.inertia[2]);
-  b.f_applied[i] = Vec3(r.f_applied[0], r.f_applied[1], r.f_applied[2]);
-  b.t_applied[i] = Vec3(r.t_applied[0], r.t_applied[1], r.t_applied[2]);
-  b.q[i] = core::Quat(r.q[0], r.q[1], r.q[2], r.q[3]);
-  b.f[i] = Vec3::Zero();
-  b.t[i] = Vec3::Zero();
-  b.mass[i] = r.mass;
-  b.scale[i] = r.scale;
-  b.tmpl[i] = r.tmpl;
-  b.material[i] = r.material;
-  b.dof[i] = r.dof;
-}
-
-// Sends per-rank vectors of T (out[r] for rank r) and returns what arrived, in rank order.
-// With a neighbourhood (a distributed-graph communicator whose sources = destinations = `peers`,
-// increasing) only the peers exchange (MPI_Neighbor_alltoall(v)); out[r] must be empty for every
-// other rank. Without one (graph == MPI_COMM_NULL) every rank exchanges with every rank.
-// known_counts (per rank, in records): what will arrive, when the caller knows it (ghost updates
-// follow the send lists of the last exchange): the count messages are then skipped.
-template <typename T>
-std::vector<T> exchange(MPI_Comm comm, MPI_Comm graph, const std::vector<int>& peers,
-                        const std::vector<std::vector<T>>& out, std::vector<int>* arrived_counts,
-                        std::int64_t* bytes, std::int64_t* messages,
-                        const std::vector<int>* known_counts = nullptr) {
-  const int size = static_cast<int>(out.size());
-  std::vector<int> ranks;
-  if (graph == MPI_COMM_NULL) {
-    ranks.resize(size);
-    for (int r = 0; r < size; ++r) ranks[r] = r;
-  } else {
-    ranks = peers;
-  }
-  const int n = static_cast<int>(ranks.size());
-  std::vector<int> send_counts(n), recv_counts(n), send_displs(n), recv_displs(n);
-  std::size_t total_out = 0;
-  for (int k = 0; k < n; ++k) send_counts[k] = static_cast<int>(out[ranks[k]].size() * sizeof(T));
-  for (const auto& o : out) total_out += o.size() * sizeof(T);
-  if (known_counts) {
-    for (int k = 0; k < n; ++k)
-      recv_counts[k] = (*known_counts)[ranks[k]] * static_cast<int>(sizeof(T));
-  } else if (graph == MPI_COMM_NULL) {
-    check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm),
-              "MPI_Alltoall(counts)");
-  } else {
-    check_mpi(MPI_Neighbor_alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT,
-                                    graph),
-              "MPI_Neighbor_alltoall(counts)");
-  }
-  std::vector<char> send_buf, recv_buf;
-  int total_send = 0, total_recv = 0;
-  for (int k = 0; k < n; ++k) {
-    send_displs[k] = total_send;
-    recv_displs[k] = total_recv;
-    total_send += send_counts[k];
-    total_recv += recv_counts[k];
-    if (send_counts[k] > 0) ++*messages;
-  }
-  DEM_CHECK(static_cast<std::size_t>(total_send) == total_out,
-            "halo exchange: data for a rank outside the neighbourhood");
-  *bytes += total_send;
-  send_buf.resize(total_send);
-  recv_buf.resize(total_recv);
-  for (int k = 0; k < n; ++k)
-    if (send_counts[k] > 0)
-      std::memcpy(send_buf.data() + send_displs[k],
-                  static_cast<const void*>(out[ranks[k]].data()), send_counts[k]);
-  if (graph == MPI_COMM_NULL) {
-    check_mpi(MPI_Alltoallv(send_buf.data(), send_counts.data(), send_displs.data(), MPI_BYTE,
-                            recv_buf.data(), recv_counts.data(), recv_displs.data(), MPI_BYTE,
-                            comm),
-              "MPI_Alltoallv");
-  } else {
-    check_mpi(MPI_Neighbor_alltoallv(send_buf.data(), send_counts.data(), send_displs.data(),
-                                     MPI_BYTE, recv_buf.data(), recv_counts.data(),
-                                     recv_displs.data(), MPI_BYTE, graph),
-              "MPI_Neighbor_alltoallv");
-  }
-  std::vector<T> in(total_recv / sizeof(T));
-  // The records are plain data (doubles, integers, Eigen fixed-size vectors of doubles).
-  if (total_recv > 0) std::memcpy(static_cast<void*>(in.data()), recv_buf.data(), total_recv);
-  if (arrived_counts) {
-    arrived_counts->assign(size, 0);
-    for (int k = 0; k < n; ++k)
-      (*arrived_counts)[ranks[k]] = recv_counts[k] / static_cast<int>(sizeof(T));
-  }
-  return in;
-}
 
 double distance_to_block(const BlockGrid& g, int block, const Vec3& x) {
   const auto c = g.cell(block);
@@ -233,7 +110,7 @@ void MpiHalo::migrate(core::State& s) {
     if (dest == rank_) {
       keep.push_back(b);
     } else if (!first_migration_) {
-      out[dest].push_back(pack(bd, b));
+      out[dest].push_back(pack_body(bd, b));
       leaving.push_back(bd.gid[b]);
     }
   }
@@ -294,7 +171,7 @@ void MpiHalo::migrate(core::State& s) {
   bd.permute(order);  // keeps the staying bodies, in their order
   const std::size_t n_keep = bd.size();
   bd.resize(n_keep + in.size());
-  for (std::size_t k = 0; k < in.size(); ++k) unpack(bd, n_keep + k, in[k]);
+  for (std::size_t k = 0; k < in.size(); ++k) unpack_body(bd, n_keep + k, in[k]);
   bd.n_owned = bd.size();
   s.carried_histories.insert(s.carried_histories.end(), hist_in.begin(), hist_in.end());
   s.carried_wall_histories.insert(s.carried_wall_histories.end(), wall_in.begin(), wall_in.end());
@@ -315,7 +192,7 @@ void MpiHalo::exchange_ghosts(core::State& s) {
       if (distance_to_block(grid, block, bd.x[b]) >= reach_) return;
       seen[r] = static_cast<int>(b);
       export_lists_[r].push_back(static_cast<int>(b));
-      out[r].push_back(pack(bd, b));
+      out[r].push_back(pack_body(bd, b));
     };
     consider(home);
     grid.for_each_neighbour(home, consider);
@@ -323,7 +200,7 @@ void MpiHalo::exchange_ghosts(core::State& s) {
   const auto in = exchange(comm_, graph_, peers_, out, &import_counts_, &bytes_sent_, &messages_sent_);
   const std::size_t n_owned = bd.n_owned;
   bd.resize(n_owned + in.size());
-  for (std::size_t k = 0; k < in.size(); ++k) unpack(bd, n_owned + k, in[k]);
+  for (std::size_t k = 0; k < in.size(); ++k) unpack_body(bd, n_owned + k, in[k]);
   bd.n_owned = n_owned;
   ghosts_ = static_cast<std::int64_t>(in.size());
 }
