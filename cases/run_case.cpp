@@ -152,6 +152,19 @@ std::vector<io::SnapshotEntry> surviving_snapshots(const Prepared& p) {
   return kept;
 }
 
+// Rank 0 (even with --quiet): where the checkpoint is and how to continue.
+void print_stop(const RunContext& run, const RunOptions& o, const CheckpointControl& checkpoints,
+                const std::string& stage) {
+  if (run.collectives.rank() != 0) return;
+  std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s\n"
+              "dem: continue with: dem run %s --out %s --restart latest\n",
+              static_cast<long long>(run.state.step), stage.c_str(),
+              checkpoints.stop_reason().c_str(),
+              io::latest_checkpoint(checkpoints.dir()).string().c_str(), o.config_path.c_str(),
+              checkpoints.dir().parent_path().string().c_str());
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 void check_case(const RunOptions& o, MPI_Comm comm) {
@@ -233,13 +246,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
                 p.progress.stage_wall_seconds, "", {}};
     const StageResult r = run_stage(run, k, resuming ? &resume : nullptr);
     if (r.end_reason == "interrupted") {
-      if (root)
-        std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s\n"
-                    "dem: continue with: dem run %s --out %s --restart latest\n",
-                    static_cast<long long>(p.state.step), r.name.c_str(),
-                    checkpoints.stop_reason().c_str(),
-                    io::latest_checkpoint(checkpoints.dir()).string().c_str(),
-                    o.config_path.c_str(), out.string().c_str());
+      print_stop(run, o, checkpoints, r.name);
       return;
     }
     run.completed.push_back(r);
@@ -247,7 +254,15 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
       std::printf("[%s] done: %lld steps, %.6g s simulated, %.2f s wall, ended by %s, ratio %.3g\n",
                   r.name.c_str(), static_cast<long long>(r.steps), r.time, r.wall_seconds,
                   r.end_reason.c_str(), r.final.unbalanced_ratio);
-    if (p.config.output.checkpoint_at_stage_end) checkpoints.write(run, k + 1, nullptr);
+    // The step that ended the stage may also be one to checkpoint or stop at (run_stage breaks
+    // before asking): the checkpoint then begins the next stage.
+    const auto action = checkpoints.after_step(p.state, col);
+    if (action != CheckpointControl::Action::kNone || p.config.output.checkpoint_at_stage_end)
+      checkpoints.write(run, k + 1, nullptr);
+    if (action == CheckpointControl::Action::kWriteAndStop) {
+      print_stop(run, o, checkpoints, r.name);
+      return;
+    }
   }
   write_snapshot(run);
   const double wall_seconds =

@@ -1,29 +1,36 @@
-# Equivalence: bitwise-identical results for any rank count and partition (DESIGN.md invariant 2).
+# Equivalence: bitwise-identical results for any rank count and partition (DESIGN.md invariant 2),
+# and for a run stopped at a checkpoint and restarted, on the same or another rank count
+# (invariant 3): "NP1>NP2@K" stops at step K on NP1 ranks and continues on NP2.
 set(DEM_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
     OMPI_MCA_rmaps_base_oversubscribe=true
     OMPI_MCA_mpi_yield_when_idle=1)
 
-# The README's default case, shortened: 1 rank versus 2 ranks (the two-rank smoke test).
+# The README's default case, shortened: 1 rank versus 2 ranks (the two-rank smoke test); two
+# stages, restarted in the first (1 -> 2 ranks) and in the second (2 -> 2).
 add_test(NAME equivalence_default_case_np1_vs_np2
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${PROJECT_SOURCE_DIR}/cases/settling_bed/mini.toml 1 2 --
+                 ${PROJECT_SOURCE_DIR}/cases/settling_bed/mini.toml 1 2 1>2@9000 2>2@26500 --
                  --set stages.pour.max_time=0.5 --set stages.settle.max_time=0.1
                  --set output.snapshot_interval=5000)
 # 5,000 spheres, gravity, plane walls, two moving walls: 1, 2 and 3 ranks, METIS and forced
-# slab partitions, with migrations, rebalancing and moving contacts.
+# slab partitions, with migrations, rebalancing and moving contacts; restarted while the walls
+# move (2 -> 1) and at the last step of the first stage (2 -> 3).
 add_test(NAME equivalence_ranks_and_partitions_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/moving_wall_5k.toml 1 2 3 2:slabs:z 3:slabs:x)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/moving_wall_5k.toml 1 2 3 2:slabs:z 3:slabs:x
+                 2>1@4000 2>3@10000)
 # 567 spheres replaced by bubble-packed angular clumps (random orientations), cycled without
 # friction and gravity, then settled: 1, 2, 3 ranks, METIS and slabs.
 add_test(NAME equivalence_clump_bed_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.toml 1 2 3 2:slabs:z 3:slabs:x)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.toml 1 2 3 2:slabs:z 3:slabs:x
+                 2>2@1000 1>2@6000)
 # A geogrid sheet (parallel bonds) pulled apart under falling spheres, bonds breaking: bonds
 # spanning ranks, migrating with their bodies.
 add_test(NAME equivalence_bonded_sheet_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml 1 2 3 2:slabs:x 3:slabs:y)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml 1 2 3 2:slabs:x 3:slabs:y
+                 1>2@2500 2>3@4000)
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
                      equivalence_clump_bed_np1_np2_np3 equivalence_bonded_sheet_np1_np2_np3
                      PROPERTIES TIMEOUT 900 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")

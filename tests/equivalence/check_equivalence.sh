@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# DESIGN.md invariant 2: the same case on different rank counts and partitions gives the same
-# state_hash and the same results in summary.json. Usage:
-#   check_equivalence.sh DEM CASE.toml "NP[:slabs:AXIS]" "NP[:slabs:AXIS]" ... -- [--set ...]
-# The first configuration is the reference.
+# DESIGN.md invariants 2 and 3: the same case on different rank counts and partitions, or stopped
+# at a checkpoint and restarted (on the same or another rank count), gives the same state_hash,
+# the same results in summary.json and the same series.csv (but for the rank-dependent imbalance
+# column). Usage:
+#   check_equivalence.sh DEM CASE.toml CONFIG CONFIG ... -- [--set ...]
+# CONFIG: "NP" or "NP:slabs:AXIS" (a forced slab partition), or "NP1>NP2@K": run on NP1 ranks to
+# global step K (--stop-at-step: checkpoint and exit), then continue with --restart latest on
+# NP2 ranks. The first configuration is the reference.
 set -euo pipefail
 dem=$1; config=$2; shift 2
 configs=()
@@ -10,22 +14,41 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do configs+=("$1"); shift; done
 [ "${1:-}" = "--" ] && shift
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+run() {  # run TAG LABEL NP ARGS...: one dem run into $work/TAG, its log appended to TAG.log
+  local tag=$1 label=$2 np=$3; shift 3
+  mpirun --oversubscribe -np "$np" "$dem" run "$config" --out "$work/$tag" --quiet "$@" \
+      >> "$work/$tag.log" 2>&1 || { echo "FAIL: run $label"; cat "$work/$tag.log"; exit 1; }
+}
 for c in "${configs[@]}"; do
-  np=${c%%:*}; extra=()
-  case "$c" in *:slabs:*) extra=(--set decomposition.method='"slabs"' --set "decomposition.slab_axis=\"${c##*:}\"") ;; esac
-  tag=$(echo "$c" | tr ':' '_')
-  mpirun --oversubscribe -np "$np" "$dem" run "$config" --out "$work/$tag" --quiet "$@" "${extra[@]}" \
-      > "$work/$tag.log" 2>&1 || { echo "FAIL: run $c"; cat "$work/$tag.log"; exit 1; }
+  tag=$(echo "$c" | tr ':>@' '___')
+  case "$c" in
+    *">"*"@"*)
+      np1=${c%%>*}; rest=${c#*>}; np2=${rest%%@*}; at=${rest#*@}
+      run "$tag" "$c (to step $at)" "$np1" --stop-at-step "$at" "$@"
+      grep -q "^dem: checkpoint written at step $at " "$work/$tag.log" && [ ! -e "$work/$tag/done" ] ||
+        { echo "FAIL: $c did not stop at a checkpoint at step $at"; cat "$work/$tag.log"; exit 1; }
+      run "$tag" "$c (restart)" "$np2" --restart latest "$@" ;;
+    *:slabs:*)
+      run "$tag" "$c" "${c%%:*}" "$@" --set decomposition.method='"slabs"' \
+          --set "decomposition.slab_axis=\"${c##*:}\"" ;;
+    *) run "$tag" "$c" "$c" "$@" ;;
+  esac
 done
 python3 - "$work" "${configs[@]}" <<'PY'
 import json, sys
 work, configs = sys.argv[1], sys.argv[2:]
+def tag(c):
+    return c.replace(':', '_').replace('>', '_').replace('@', '_')
 def load(c):
-    return json.load(open(f"{work}/{c.replace(':', '_')}/summary.json"))
+    return json.load(open(f"{work}/{tag(c)}/summary.json"))
+def series(c):  # series.csv without the imbalance column (max/mean work per rank)
+    rows = [line.rstrip("\n").split(",") for line in open(f"{work}/{tag(c)}/series.csv")]
+    drop = rows[0].index("imbalance")
+    return [r[:drop] + r[drop + 1:] for r in rows]
 def results(s):
     # What may differ: timings, memory, the rank count itself, halo traffic and work imbalance.
     drop = {"wall_seconds", "timers", "peak_rss_kb", "timed_seconds", "bodies_steps_per_second",
-            "ranks", "halo"}
+            "ranks", "halo", "jobs"}
     def measures(m):
         return {k: v for k, v in m.items() if k != "imbalance"} if m else m
     r = {k: v for k, v in s.items() if k not in drop}
@@ -37,7 +60,8 @@ ref = load(configs[0])
 ok = True
 for c in configs:
     s = load(c)
-    same = s["state_hash"] == ref["state_hash"] and results(s) == results(ref)
+    same = (s["state_hash"] == ref["state_hash"] and results(s) == results(ref) and
+            series(c) == series(configs[0]))
     print(f"{c:>12}: ranks {s['ranks']} state_hash {s['state_hash']} steps {s['steps']} "
           f"contacts {s['final']['contacts']} {'same' if same else 'DIFFERENT'}")
     ok &= same
