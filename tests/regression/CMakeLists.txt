@@ -8,3 +8,13 @@ set_tests_properties(regression_bad_inputs PROPERTIES
   LABELS regression
   TIMEOUT 300
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# Bad checkpoints (invariant 5): zero bytes, truncated, not HDF5, foreign, wrong schema,
+# incomplete, another case, missing group or dataset, short, wrong type or shape, bad ids, another
+# stage, walls or config: each refused with exit 2 and its message, the run folder untouched.
+add_test(NAME regression_bad_checkpoints
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_checkpoints.sh $<TARGET_FILE:dem>)
+set_tests_properties(regression_bad_checkpoints PROPERTIES
+  LABELS regression
+  TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
