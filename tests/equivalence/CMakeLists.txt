@@ -34,3 +34,11 @@ add_test(NAME equivalence_bonded_sheet_np1_np2_np3
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
                      equivalence_clump_bed_np1_np2_np3 equivalence_bonded_sheet_np1_np2_np3
                      PROPERTIES TIMEOUT 900 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# Crash safety: the default case killed with SIGKILL 20 times (some inside a checkpoint write),
+# each time continued from the newest complete checkpoint on 1 or 2 ranks: the final state_hash
+# and series.csv equal the uninterrupted run's.
+add_test(NAME equivalence_crash_safety_20_kills
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_crash_safety.sh $<TARGET_FILE:dem> 20 1)
+set_tests_properties(equivalence_crash_safety_20_kills PROPERTIES
+                     TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
