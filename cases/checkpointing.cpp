@@ -123,6 +123,7 @@ io::CheckpointWritten CheckpointControl::write(RunContext& run, std::size_t stag
       run.comm, run.state, make_progress(run, stage, current ? &progress_of_stage : nullptr, wall),
       dir_, static_cast<int>(output_.checkpoint_keep));
   write_seconds_ = w.seconds;
+  last_written_ = w;
   last_write_ = Clock::now();
   if (run.verbose)
     std::printf("checkpoint %s: step %lld, %.1f MB in %.2f s\n", w.path.string().c_str(),

@@ -41,6 +41,7 @@ class CheckpointControl {
 
   const std::filesystem::path& dir() const { return dir_; }
   const std::string& stop_reason() const { return stop_reason_; }  // why the last kWriteAndStop
+  const io::CheckpointWritten& last_written() const { return last_written_; }
 
  private:
   io::OutputConfig output_;
@@ -50,6 +51,7 @@ class CheckpointControl {
   double write_seconds_ = 0.0;  // of the last checkpoint (0: none yet)
   double step_seconds_ = 0.0;   // recent wall time per step (rank 0)
   std::string stop_reason_;
+  io::CheckpointWritten last_written_;
 };
 
 // The case's progress for a checkpoint (see CheckpointControl::write).

@@ -76,6 +76,7 @@ struct Prepared {
   bool restarted = false;
   std::filesystem::path checkpoint;  // the file restarted from
   io::CaseProgress progress;         // of the checkpoint
+  double read_seconds = 0.0;         // of the checkpoint, by this rank
   std::vector<std::string> warnings;
 };
 
@@ -87,7 +88,9 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   io::CheckpointExpectation expect{p.config.name, p.config.config_hash, o.allow_config_change,
                                    {}, col.rank() == 0};
   for (const io::StageConfig& st : p.config.stages) expect.stage_names.push_back(st.name);
+  const auto start = std::chrono::steady_clock::now();
   p.progress = io::read_checkpoint(p.checkpoint, expect, p.state, reference, p.warnings);
+  p.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<std::string> names;
   for (const Selection& sel : p.selections) names.push_back(sel.name);
   if (names != p.progress.selection_names)
@@ -156,12 +159,13 @@ std::vector<io::SnapshotEntry> surviving_snapshots(const Prepared& p) {
 void print_stop(const RunContext& run, const RunOptions& o, const CheckpointControl& checkpoints,
                 const std::string& stage) {
   if (run.collectives.rank() != 0) return;
-  std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s\n"
+  const io::CheckpointWritten& w = checkpoints.last_written();
+  std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s "
+              "(%.1f MB in %.3f s)\n"
               "dem: continue with: dem run %s --out %s --restart latest\n",
               static_cast<long long>(run.state.step), stage.c_str(),
-              checkpoints.stop_reason().c_str(),
-              io::latest_checkpoint(checkpoints.dir()).string().c_str(), o.config_path.c_str(),
-              checkpoints.dir().parent_path().string().c_str());
+              checkpoints.stop_reason().c_str(), w.path.string().c_str(), w.bytes / 1e6,
+              w.seconds, o.config_path.c_str(), checkpoints.dir().parent_path().string().c_str());
   std::fflush(stdout);
 }
 
@@ -225,9 +229,10 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
                 p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
   if (run.verbose && p.restarted)
-    std::printf("restarted from %s: step %lld, t = %.6g s, stage %lld '%s' (%lld steps done), "
-                "job %lld\n",
-                p.checkpoint.string().c_str(), static_cast<long long>(p.state.step), p.state.time,
+    std::printf("restarted from %s (%.1f MB read in %.3f s): step %lld, t = %.6g s, stage %lld "
+                "'%s' (%lld steps done), job %lld\n",
+                p.checkpoint.string().c_str(), std::filesystem::file_size(p.checkpoint) / 1e6,
+                p.read_seconds, static_cast<long long>(p.state.step), p.state.time,
                 static_cast<long long>(p.progress.stage), p.progress.stage_name.c_str(),
                 static_cast<long long>(p.progress.stage_steps), static_cast<long long>(run.jobs));
   if (run.verbose && !p.restarted)

@@ -1,4 +1,7 @@
 // write_checkpoint and latest_checkpoint (io/checkpoint.hpp).
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -448,8 +451,19 @@ void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State
   access.close("H5Pclose (file access)");
 }
 
+// Flushes a file (or folder) to the disk: a checkpoint must be on disk before `latest` names it.
+void sync_to_disk(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error(str("fsync ", path.string(), " failed"));
+  }
+  ::close(fd);
+}
+
 // Rank 0: `latest` names the new file; checkpoints older than the newest `keep` go.
 void publish(const fs::path& dir, const fs::path& partial, const std::string& name, int keep) {
+  sync_to_disk(partial);
   fs::rename(partial, dir / name);
   const fs::path tmp = dir / "latest.tmp";
   {
@@ -459,6 +473,7 @@ void publish(const fs::path& dir, const fs::path& partial, const std::string& na
     if (!out) throw std::runtime_error(str("cannot write ", tmp.string()));
   }
   fs::rename(tmp, dir / "latest");
+  sync_to_disk(dir);  // the renames
   std::vector<std::string> names;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();

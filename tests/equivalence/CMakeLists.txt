@@ -42,3 +42,10 @@ add_test(NAME equivalence_crash_safety_20_kills
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_crash_safety.sh $<TARGET_FILE:dem> 20 1)
 set_tests_properties(equivalence_crash_safety_20_kills PROPERTIES
                      TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# SIGUSR1 to mpirun, SIGTERM to a rank, and --walltime each checkpoint and exit 0; the restart
+# on another rank count ends with the uninterrupted state_hash.
+add_test(NAME equivalence_signals_and_walltime
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.sh $<TARGET_FILE:dem>)
+set_tests_properties(equivalence_signals_and_walltime PROPERTIES
+                     TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
