@@ -49,3 +49,14 @@ add_test(NAME equivalence_signals_and_walltime
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.sh $<TARGET_FILE:dem>)
 set_tests_properties(equivalence_signals_and_walltime PROPERTIES
                      TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# A checkpoint's content does not depend on the rank count that wrote it: the bonded sheet
+# stopped at step 2500 on 1 and on 3 ranks gives the same datasets bit for bit.
+add_test(NAME equivalence_checkpoint_file_np1_vs_np3
+         COMMAND bash -c "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; \
+for np in 1 3; do mpirun --oversubscribe -np $np $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml \
+--out $w/np$np --quiet --stop-at-step 2500 > $w/np$np.log; done; \
+/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_checkpoints.py \
+$w/np1/checkpoints/checkpoint_000000002500.h5 $w/np3/checkpoints/checkpoint_000000002500.h5")
+set_tests_properties(equivalence_checkpoint_file_np1_vs_np3 PROPERTIES
+                     TIMEOUT 300 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")

@@ -2,7 +2,8 @@
 # The ways a run stops to be continued (DESIGN.md "Checkpoints and cluster jobs"): SIGUSR1 to
 # mpirun (which forwards it to the ranks), SIGTERM to a rank, and the --walltime budget. Each
 # must write a checkpoint, say so and how to continue, exit 0 without the done marker; the
-# restart (on another rank count) must end with the uninterrupted run's state_hash.
+# restart (on another rank count) must end with the uninterrupted run's state_hash. Checkpoints
+# taken every second of wall time (at steps that depend on the machine) must not change it.
 # Usage: check_signals.sh DEM
 set -euo pipefail
 dem=$1
@@ -58,5 +59,17 @@ rc=0
 mpirun -np 2 "$dem" run "$config" --out "$work/walltime" "${args[@]}" --walltime 5 \
     > "$work/walltime.log" 2>&1 || rc=$?
 stopped walltime "the --walltime budget" 1 "$rc"
+# Checkpoints every second of wall time (and none at stage ends) leave the result as it is.
+mpirun -np 2 "$dem" run "$config" --out "$work/timed" "${args[@]}" --set output.checkpoint_seconds=1 \
+    --set output.checkpoint_keep=1000 --set output.checkpoint_at_stage_end=false > "$work/timed.log" 2>&1 ||
+  { echo "FAIL timed: run"; cat "$work/timed.log"; failures=$((failures + 1)); }
+written=$(find "$work/timed/checkpoints" -name 'checkpoint_*.h5' | wc -l)
+hash=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['state_hash'])" \
+       "$work/timed/summary.json")
+if [ "$written" -ge 3 ] && [ "$hash" = "$reference" ]; then
+  echo "ok   timed: $written checkpoints by output.checkpoint_seconds = 1; same state_hash $hash"
+else
+  echo "FAIL timed: $written checkpoints, state_hash $hash vs $reference"; failures=$((failures + 1))
+fi
 [ "$failures" -eq 0 ] || { echo "FAIL: $failures check(s)"; exit 1; }
-echo "SIGUSR1, SIGTERM and --walltime each checkpoint, exit 0 and continue bit for bit"
+echo "SIGUSR1, SIGTERM and --walltime each checkpoint, exit 0 and continue bit for bit; timed checkpoints change nothing"
