@@ -1,31 +1,23 @@
 #include "cases/snapshots.hpp"
 
-#include <cmath>
-#include <cstdint>
-#include <vector>
+#include "cases/snapshot_records.hpp"
+#include "cases/snapshot_walls.hpp"
+#include "core/forces.hpp"
 
 namespace dem::cases {
 
 void write_snapshot(RunContext& run) {
   if (!run.snapshots) return;
-  const core::State& s = run.state;
-  const core::PebbleStore& pb = s.pebbles;
-  const std::size_t n = pb.n_owned;
-  std::vector<std::int64_t> gid(n);
-  std::vector<double> x(3 * n), r(n), v(3 * n), w(3 * n), angle(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int b = pb.body[i];
-    gid[i] = s.bodies.gid[b];
-    r[i] = pb.r[i];
-    const core::Quat& q = s.bodies.q[b];
-    angle[i] = 2.0 * std::acos(std::min(1.0, std::fabs(q.w()))) * 180.0 / M_PI;
-    for (int c = 0; c < 3; ++c) {
-      x[3 * i + c] = pb.x[i][c];
-      v[3 * i + c] = s.bodies.v[b][c];
-      w[3 * i + c] = s.bodies.w[b][c];
-    }
-  }
-  run.snapshots->write({gid, x, r, v, w, angle}, s.step, s.time);
+  core::State& s = run.state;
+  core::reduce_wall_reactions(s, run.collectives);  // the stage loop does so at series rows only
+  const Box box = pebble_box(s, run.collectives);
+  const PebbleRecords pebbles = pebble_records(s);
+  const ContactRecords contacts = contact_records(s);
+  const BondRecords bonds = bond_records(s);
+  const WallRecords walls =
+      run.collectives.rank() == 0 ? wall_records(s.walls, box) : WallRecords{};
+  run.snapshots->write({pebbles.view(), contacts.view(), bonds.view(), walls.view()}, s.step,
+                       s.time);
 }
 
 }  // namespace dem::cases

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -24,7 +25,8 @@ struct WallConfig {
   core::Vec3 point = core::Vec3::Zero();   // plane point / cylinder axis point / mesh translation
   core::Vec3 normal = core::Vec3::UnitZ(); // plane normal / cylinder axis
   double radius = 0.0;
-  double axial_lo = -1e300, axial_hi = 1e300;
+  double axial_lo = -std::numeric_limits<double>::infinity();  // cylinder: open ends
+  double axial_hi = std::numeric_limits<double>::infinity();
   bool inside = true;
   std::string mesh_file;  // resolved path
   double mesh_scale = 1.0;

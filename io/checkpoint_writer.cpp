@@ -408,15 +408,9 @@ void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State
     return a.time != b.time ? a.time < b.time : by_keys(a, b);
   });
 
-  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate (file access)");
-  h5::check(H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL), "H5Pset_fapl_mpio");
-  h5::check(H5Pset_coll_metadata_write(access.get(), true), "H5Pset_coll_metadata_write");
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
-              str("H5Fcreate ", path.string()));
-  Handle xfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "H5Pcreate (transfer)");
-  h5::check(H5Pset_dxpl_mpio(xfer.get(), H5FD_MPIO_COLLECTIVE), "H5Pset_dxpl_mpio");
-
+  h5::ParallelFile file(comm, path.string());
   const hid_t f = file.get();
+  const hid_t x = file.transfer();
   int size = 1;
   h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   const std::int64_t schema = kCheckpointSchema, ranks = size, step = s.step, rebuilds = s.rebuilds;
@@ -433,22 +427,19 @@ void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State
   h5::write_attribute(f, "rebuilds", Type::kInt64, &rebuilds);
   h5::write_attribute(f, "ranks", Type::kInt64, &ranks);
 
-  write_bodies(comm, f, xfer.get(), bodies);
-  write_pebble_reference(comm, f, xfer.get(), pebbles);
-  write_contacts(comm, f, xfer.get(), contacts);
-  write_wall_contacts(comm, f, xfer.get(), walls);
-  write_bonds(comm, f, xfer.get(), bonds);
-  write_bond_breaks(comm, f, xfer.get(), breaks);
-  write_templates(comm, rank, f, xfer.get(), s);
-  write_walls(comm, rank, f, xfer.get(), s);
-  write_case(comm, rank, f, xfer.get(), p);
+  write_bodies(comm, f, x, bodies);
+  write_pebble_reference(comm, f, x, pebbles);
+  write_contacts(comm, f, x, contacts);
+  write_wall_contacts(comm, f, x, walls);
+  write_bonds(comm, f, x, bonds);
+  write_bond_breaks(comm, f, x, breaks);
+  write_templates(comm, rank, f, x, s);
+  write_walls(comm, rank, f, x, s);
+  write_case(comm, rank, f, x, p);
 
   const std::int64_t complete = 1;  // last: a file without it was cut short
-  h5::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
   h5::write_attribute(f, "complete", Type::kInt64, &complete);
-  xfer.close("H5Pclose (transfer)");
-  file.close(str("H5Fclose ", path.string()));
-  access.close("H5Pclose (file access)");
+  file.close();
 }
 
 // Flushes a file (or folder) to the disk: a checkpoint must be on disk before `latest` names it.

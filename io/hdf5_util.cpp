@@ -35,6 +35,42 @@ void throw_h5(const std::string& call) {
   throw std::runtime_error(message);
 }
 
+namespace {
+
+hid_t mpio_access(MPI_Comm comm) {
+  const hid_t access = check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate (file access)");
+  if (H5Pset_fapl_mpio(access, comm, MPI_INFO_NULL) < 0 ||
+      H5Pset_coll_metadata_write(access, true) < 0) {
+    H5Pclose(access);
+    throw_h5("H5Pset_fapl_mpio / H5Pset_coll_metadata_write");
+  }
+  return access;
+}
+
+hid_t collective_transfer() {
+  const hid_t transfer = check(H5Pcreate(H5P_DATASET_XFER), "H5Pcreate (transfer)");
+  if (H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE) < 0) {
+    H5Pclose(transfer);
+    throw_h5("H5Pset_dxpl_mpio");
+  }
+  return transfer;
+}
+
+}  // namespace
+
+ParallelFile::ParallelFile(MPI_Comm comm, const std::string& path)
+    : path_(path),
+      access_(mpio_access(comm), H5Pclose, "H5Pcreate (file access)"),
+      file_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose,
+            "H5Fcreate " + path),
+      transfer_(collective_transfer(), H5Pclose, "H5Pcreate (transfer)") {}
+
+void ParallelFile::close() {
+  transfer_.close("H5Pclose (transfer)");
+  file_.close("H5Fclose " + path_);
+  access_.close("H5Pclose (file access)");
+}
+
 Slab find_slab(MPI_Comm comm, std::int64_t local) {
   int rank = 0;
   mpi_ok(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");

@@ -49,6 +49,20 @@ class Handle {
   Closer closer_;
 };
 
+// A file created collectively for MPI-IO (collective metadata writes) with a dataset-transfer
+// property list for collective writes. close() checks every close; an exception closes quietly.
+class ParallelFile {
+ public:
+  ParallelFile(MPI_Comm comm, const std::string& path);
+  hid_t get() const { return file_.get(); }
+  hid_t transfer() const { return transfer_.get(); }
+  void close();
+
+ private:
+  std::string path_;
+  Handle access_, file_, transfer_;
+};
+
 // Runs `work` on rank 0 and makes every rank throw the same error if it failed there
 // (core::InputError stays an InputError).
 template <typename Work>

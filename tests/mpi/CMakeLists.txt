@@ -35,3 +35,14 @@ if(PVPYTHON)
 else()
   message(STATUS "pvpython not found: the ParaView reader test is skipped (scripts/install_deps.sh --paraview)")
 endif()
+
+# Contacts, bonds and walls written by the 3-rank run (ranks without some kinds) open in
+# ParaView's XDMF reader with the point and cell counts the files hold, at every step.
+if(PVPYTHON)
+  add_test(NAME snapshot_kinds_open_in_paraview_np3
+           COMMAND ${PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_kinds_paraview.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/test_snapshot_writer_np3/kinds
+                   --require contacts bonds walls)
+  set_tests_properties(snapshot_kinds_open_in_paraview_np3 PROPERTIES TIMEOUT 120 LABELS mpi
+                       DEPENDS test_snapshot_writer_np3)
+endif()

@@ -1,13 +1,14 @@
-// MPI test of io::SnapshotWriter on 1, 2 or 3 ranks (mpirun -np N): ten pebbles are split over
-// the ranks unevenly (one rank owns none), written collectively, and read back on rank 0 with the
-// HDF5 C API; every value must come back in rank order, bit for bit. Failures are reduced over
-// the ranks so every rank exits with the same code. Output stays in $DEM_TEST_OUTPUT_DIR (default
-// <tmp>/dem_test_snapshot_writer_npN) for tests/mpi/read_snapshots_paraview.py.
+// MPI test of io::SnapshotWriter on 1, 2 or 3 ranks (mpirun -np N): ten pebbles, seven contacts,
+// five bonds and four wall triangles (snapshot_test_records.hpp) are split over the ranks unevenly
+// (ranks with none of a kind; walls from rank 0 only), written collectively, and read back on
+// rank 0 with the HDF5 C API; every value must come back in rank order, bit for bit, and each
+// kind's XDMF index must list exactly the snapshots that hold some. Failures are reduced over the
+// ranks so every rank exits with the same code. Output stays in $DEM_TEST_OUTPUT_DIR (default
+// <tmp>/dem_test_snapshot_writer_npN) for tests/mpi/read_snapshots_paraview.py and
+// check_snapshot_kinds_paraview.py.
 #include <hdf5.h>
 
 #include <catch2/catch.hpp>
-
-#include "mpi_test_main.hpp"
 #include <cstdlib>
 #include <fstream>
 #include <numeric>
@@ -15,10 +16,17 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "h5_read.hpp"
 #include "io/snapshot_writer.hpp"
+#include "mpi_test_main.hpp"
+#include "snapshot_test_records.hpp"
 
 namespace {
 
+using dem::testing::check_dataset;
+using dem::testing::read_attribute;
+using dem::testing::read_dataset;
+using dem::testing::record_block;
 using dem::testing::world_rank;
 using dem::testing::world_size;
 
@@ -48,19 +56,12 @@ double angle_of(int i, int k) { return 10.0 * i + k; }
 // with none (rank 1 of 3 in snapshot 0, rank 0 of 2 in snapshot 1), and snapshot 1 given in
 // descending gid order, which the writer must keep as given.
 std::vector<int> owned(int rank, int size, int k) {
-  std::vector<int> counts;
-  if (size == 1) counts = {kPebbles};
-  if (size == 2) counts = k == 0 ? std::vector<int>{6, 4} : std::vector<int>{0, 10};
-  if (size == 3) counts = k == 0 ? std::vector<int>{3, 0, 7} : std::vector<int>{5, 5, 0};
-  if (counts.empty()) {  // any other size: blocks as even as they come
-    for (int r = 0; r < size; ++r)
-      counts.push_back((r + 1) * kPebbles / size - r * kPebbles / size);
-  }
-  const int first = std::accumulate(counts.begin(), counts.begin() + rank, 0);
-  std::vector<int> mine(counts[rank]);
-  std::iota(mine.begin(), mine.end(), first);
-  if (k == 1) std::reverse(mine.begin(), mine.end());
-  return mine;
+  const std::vector<int> counts =
+      dem::testing::record_split(size, kPebbles,
+                                 {{kPebbles},
+                                  k == 0 ? std::vector<int>{6, 4} : std::vector<int>{0, 10},
+                                  k == 0 ? std::vector<int>{3, 0, 7} : std::vector<int>{5, 5, 0}});
+  return record_block(rank, counts, k == 1);
 }
 
 // The order the records must have in the file: every rank's list, in rank order.
@@ -96,42 +97,6 @@ struct PebbleArrays {
             spin,   with_angle ? std::span<const double>(angle) : std::span<const double>()};
   }
 };
-
-template <typename T>
-struct Dataset {
-  std::vector<hsize_t> dims;
-  std::vector<T> values;
-};
-
-template <typename T>
-Dataset<T> read_dataset(hid_t file, const char* name, hid_t mem_type) {
-  INFO("dataset /" << name);
-  Dataset<T> out;
-  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
-  CHECK(set >= 0);
-  if (set < 0) return out;
-  const hid_t space = H5Dget_space(set);
-  CHECK(space >= 0);
-  out.dims.resize(static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
-  CHECK(H5Sget_simple_extent_dims(space, out.dims.data(), nullptr) >= 0);
-  out.values.resize(
-      std::accumulate(out.dims.begin(), out.dims.end(), hsize_t{1}, std::multiplies<hsize_t>()));
-  CHECK(H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()) >= 0);
-  CHECK(H5Sclose(space) >= 0);
-  CHECK(H5Dclose(set) >= 0);
-  return out;
-}
-
-template <typename T>
-T read_attribute(hid_t file, const char* name, hid_t mem_type) {
-  T value{};
-  const hid_t attribute = H5Aopen(file, name, H5P_DEFAULT);
-  CHECK(attribute >= 0);
-  if (attribute < 0) return value;
-  CHECK(H5Aread(attribute, mem_type, &value) >= 0);
-  CHECK(H5Aclose(attribute) >= 0);
-  return value;
-}
 
 // Rank 0: snapshot k of the series must hold exactly the records of file_order(size, k).
 void check_snapshot_file(const fs::path& path, int size, int k, long step, double time,
@@ -332,6 +297,257 @@ TEST_CASE("a snapshot with no pebbles on any rank holds empty datasets, left out
       CHECK(index.find("pebbles_000000003.h5") == std::string::npos);
       check_no_leftovers(dir);
     }
+  }
+}
+
+namespace {
+
+using dem::io::IndexedSnapshot;
+using dem::io::SnapshotFrame;
+using dem::io::SnapshotKind;
+using dem::testing::BondArrays;
+using dem::testing::ContactArrays;
+using dem::testing::WallArrays;
+
+constexpr int kContactRecords = 7, kBondRecords = 5, kWallTriangles = 4;
+
+// Records of each kind per rank in snapshot k: rank 0 of 2 has no contacts in snapshot 0, no
+// rank has bonds in snapshot 1, walls come from rank 0 only.
+std::vector<int> contact_counts(int size, int k) {
+  return dem::testing::record_split(
+      size, kContactRecords,
+      {{kContactRecords},
+       k == 0 ? std::vector<int>{0, 7} : std::vector<int>{3, 4},
+       k == 0 ? std::vector<int>{2, 5, 0} : std::vector<int>{0, 0, 7}});
+}
+std::vector<int> bond_counts(int size, int k) {
+  std::vector<int> counts =
+      dem::testing::record_split(size, kBondRecords, {{kBondRecords}, {5, 0}, {0, 3, 2}});
+  if (k == 1) counts.assign(counts.size(), 0);
+  return counts;
+}
+std::vector<int> wall_counts(int size, int) {
+  std::vector<int> counts(static_cast<std::size_t>(size), 0);
+  counts[0] = kWallTriangles;
+  return counts;
+}
+
+using CountsOf = std::vector<int> (*)(int size, int k);
+
+// The records `rank` gives in snapshot k (descending in snapshot 1); rank -1: every rank's, in
+// rank order, which is the order the file must hold.
+std::vector<int> given(CountsOf counts_of, int rank, int size, int k) {
+  const std::vector<int> counts = counts_of(size, k);
+  if (rank >= 0) return record_block(rank, counts, k == 1);
+  std::vector<int> all;
+  for (int r = 0; r < size; ++r) {
+    const std::vector<int> mine = record_block(r, counts, k == 1);
+    all.insert(all.end(), mine.begin(), mine.end());
+  }
+  return all;
+}
+
+// Every kind's records that `rank` gives in snapshot k (rank -1: the whole file).
+struct FrameArrays {
+  PebbleArrays pebbles;
+  ContactArrays contacts;
+  BondArrays bonds;
+  WallArrays walls;
+  FrameArrays(int rank, int size, int k)
+      : pebbles(rank >= 0 ? owned(rank, size, k) : file_order(size, k), k),
+        contacts(given(contact_counts, rank, size, k), k),
+        bonds(given(bond_counts, rank, size, k), k),
+        walls(given(wall_counts, rank, size, k), k) {}
+  SnapshotFrame view() const {
+    return {pebbles.view(true), contacts.view(), bonds.view(), walls.view()};
+  }
+};
+
+// Rank 0: the contact, bond and wall groups of snapshot k hold every rank's records, bit for bit.
+void check_kinds_in_file(const fs::path& path, int size, int k) {
+  INFO("file " << path);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);  // rank 0 only
+  const FrameArrays expected(-1, size, k);
+  const ContactArrays& c = expected.contacts;
+  check_dataset(file, "contacts/ends", H5T_NATIVE_DOUBLE, 3, c.ends);
+  check_dataset(file, "contacts/normal_force", H5T_NATIVE_DOUBLE, 1, c.normal_force);
+  check_dataset(file, "contacts/shear_force", H5T_NATIVE_DOUBLE, 1, c.shear_force);
+  check_dataset(file, "contacts/force", H5T_NATIVE_DOUBLE, 3, c.force);
+  check_dataset(file, "contacts/point", H5T_NATIVE_DOUBLE, 3, c.point);
+  check_dataset(file, "contacts/wall", H5T_NATIVE_INT32, 1, c.wall);
+  const BondArrays& b = expected.bonds;
+  check_dataset(file, "bonds/ends", H5T_NATIVE_DOUBLE, 3, b.ends);
+  check_dataset(file, "bonds/normal_force", H5T_NATIVE_DOUBLE, 1, b.normal_force);
+  check_dataset(file, "bonds/axial_strain", H5T_NATIVE_DOUBLE, 1, b.axial_strain);
+  check_dataset(file, "bonds/broken", H5T_NATIVE_UINT8, 1, b.broken);
+  check_dataset(file, "bonds/state", H5T_NATIVE_UINT8, 1, b.state);
+  const WallArrays& w = expected.walls;
+  check_dataset(file, "walls/corners", H5T_NATIVE_DOUBLE, 3, w.corners);
+  check_dataset(file, "walls/wall", H5T_NATIVE_INT32, 1, w.wall);
+  check_dataset(file, "walls/force", H5T_NATIVE_DOUBLE, 3, w.force);
+  CHECK(H5Fclose(file) >= 0);
+}
+
+// Rank 0: the index lists exactly these (step, cells) grids, as `topology` with cell data.
+void check_kind_index(const fs::path& xdmf, const std::string& topology,
+                      const std::vector<std::pair<long, long>>& grids) {
+  INFO("index " << xdmf);
+  REQUIRE(fs::is_regular_file(xdmf));
+  const std::string text = read_text(xdmf);
+  const std::vector<std::string> steps = all_matches(text, "Grid Name=\"step_([0-9]+)\"");
+  const std::vector<std::string> cells =
+      all_matches(text, "TopologyType=\"" + topology + "\" NumberOfElements=\"([0-9]+)\"");
+  std::vector<std::pair<long, long>> found;
+  for (std::size_t g = 0; g < std::min(steps.size(), cells.size()); ++g)
+    found.emplace_back(std::stol(steps[g]), std::stol(cells[g]));
+  CHECK(steps.size() == cells.size());
+  CHECK(found == grids);
+  CHECK(all_matches(text, "Center=\"(Node)\"").empty());
+  for (const std::string& item : all_matches(text, "<DataItem[^>]*>([^<]*)</DataItem>")) {
+    INFO("data item " << item);
+    CHECK(item.find('/') > item.find(':'));  // a bare file name, then the dataset path
+  }
+}
+
+bool same_contents(const IndexedSnapshot& a, const IndexedSnapshot& b, int kind) {
+  const auto k = static_cast<std::size_t>(kind);
+  return a.contents[k].count == b.contents[k].count && a.contents[k].fields == b.contents[k].fields;
+}
+
+constexpr int kPebbleKind = static_cast<int>(SnapshotKind::kPebbles);
+constexpr int kContactKind = static_cast<int>(SnapshotKind::kContacts);
+constexpr int kBondKind = static_cast<int>(SnapshotKind::kBonds);
+constexpr int kWallKind = static_cast<int>(SnapshotKind::kWalls);
+
+}  // namespace
+
+TEST_CASE("contacts, bonds and walls are written in rank order bit for bit, one index per kind",
+          "[mpi][io][snapshot]") {
+  const int size = world_size();
+  DYNAMIC_SECTION("on " << size << " ranks") {
+    const fs::path dir = output_root() / "kinds";
+    SnapshotWriter writer(MPI_COMM_WORLD, dir);
+    writer.write(FrameArrays(world_rank(), size, 0).view(), 10, 0.5);
+    writer.write(FrameArrays(world_rank(), size, 1).view(), 20, 1.0);
+
+    const std::vector<IndexedSnapshot>& held = writer.snapshots();
+    REQUIRE(held.size() == 2);
+    CHECK(held[0].contents[kContactKind].count == kContactRecords);
+    CHECK(held[1].contents[kBondKind].count == 0);
+    CHECK(held[1].contents[kWallKind].count == kWallTriangles);
+    CHECK(writer.xdmf_path(SnapshotKind::kContacts) == dir / "contacts.xdmf");
+    if (world_rank() == 0) {
+      for (int k = 0; k < 2; ++k) {
+        check_snapshot_file(dir / held[k].entry.file, size, k, held[k].entry.step,
+                            held[k].entry.time, true);
+        check_kinds_in_file(dir / held[k].entry.file, size, k);
+      }
+      check_kind_index(dir / "contacts.xdmf", "Polyline", {{10, 7}, {20, 7}});
+      check_kind_index(dir / "bonds.xdmf", "Polyline", {{10, 5}});  // no bonds at step 20
+      check_kind_index(dir / "walls.xdmf", "Triangle", {{10, 4}, {20, 4}});
+      check_index(writer.xdmf_path(), writer.entries(), 2);
+      check_no_leftovers(dir);
+    }
+  }
+}
+
+TEST_CASE("a kind with no records in any snapshot has no index, and a stale one is removed",
+          "[mpi][io][snapshot]") {
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const fs::path dir = output_root() / "pebbles_only";
+    if (world_rank() == 0) {
+      fs::create_directories(dir);
+      std::ofstream(dir / "bonds.xdmf") << "left by an earlier run\n";
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    SnapshotWriter writer(MPI_COMM_WORLD, dir);
+    write_snapshot(writer, 0, 5, 0.1, true);
+    if (world_rank() == 0) {
+      CHECK(fs::is_regular_file(dir / "pebbles.xdmf"));
+      for (const char* name : {"contacts.xdmf", "bonds.xdmf", "walls.xdmf"}) {
+        INFO(name);
+        CHECK_FALSE(fs::exists(dir / name));
+      }
+      const hid_t file = H5Fopen((dir / writer.file_name(5)).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      REQUIRE(file >= 0);
+      CHECK(read_dataset<double>(file, "contacts/ends", H5T_NATIVE_DOUBLE).dims ==
+            std::vector<hsize_t>{0, 3});
+      CHECK(read_dataset<std::uint8_t>(file, "bonds/state", H5T_NATIVE_UINT8).dims ==
+            std::vector<hsize_t>{0});
+      CHECK(H5Fclose(file) >= 0);
+      check_no_leftovers(dir);
+    }
+  }
+}
+
+TEST_CASE("a restarted writer reads what each adopted file holds of every kind",
+          "[mpi][io][snapshot]") {
+  const int size = world_size();
+  DYNAMIC_SECTION("on " << size << " ranks") {
+    const fs::path dir = output_root() / "restart_kinds";
+    std::vector<IndexedSnapshot> written;
+    {
+      SnapshotWriter first(MPI_COMM_WORLD, dir, "grid");
+      first.write(FrameArrays(world_rank(), size, 0).view(), 100, 0.5);
+      first.write(FrameArrays(world_rank(), size, 1).view(), 200, 1.0);
+      written = first.snapshots();
+    }
+    if (world_rank() == 0) {  // make step 100 a file from before contacts, bonds and walls
+      const hid_t file = H5Fopen((dir / "grid_000000100.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      REQUIRE(file >= 0);
+      for (const char* group : {"contacts", "bonds", "walls"})
+        CHECK(H5Ldelete(file, group, H5P_DEFAULT) >= 0);
+      CHECK(H5Fclose(file) >= 0);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    SnapshotWriter resumed(MPI_COMM_WORLD, dir, "grid");
+    resumed.adopt_existing({written[1].entry, written[0].entry});
+    const std::vector<IndexedSnapshot> adopted = resumed.snapshots();
+    REQUIRE(adopted.size() == 2);
+    CHECK(same_contents(adopted[0], written[0], kPebbleKind));
+    for (const int kind : {kContactKind, kBondKind, kWallKind}) {
+      INFO("kind " << kind);
+      CHECK(adopted[0].contents[static_cast<std::size_t>(kind)].count == 0);
+      CHECK(adopted[0].contents[static_cast<std::size_t>(kind)].fields == 0);
+    }
+    for (int kind = 0; kind < dem::io::kSnapshotKinds; ++kind)
+      CHECK(same_contents(adopted[1], written[1], kind));
+
+    resumed.write(FrameArrays(world_rank(), size, 0).view(), 300, 1.5);
+    if (world_rank() == 0) {
+      check_kind_index(dir / "grid_contacts.xdmf", "Polyline", {{200, 7}, {300, 7}});
+      check_kind_index(dir / "grid_bonds.xdmf", "Polyline", {{300, 5}});
+      check_kind_index(dir / "grid_walls.xdmf", "Triangle", {{200, 4}, {300, 4}});
+      check_index(resumed.xdmf_path(), resumed.entries(), 3);
+      check_no_leftovers(dir);
+      const hid_t file = H5Fopen((dir / "grid_000000200.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      REQUIRE(file >= 0);
+      CHECK(H5Ldelete(file, "contacts/force", H5P_DEFAULT) >= 0);
+      CHECK(H5Fclose(file) >= 0);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    SnapshotWriter wrong(MPI_COMM_WORLD, dir, "grid");
+    CHECK_THROWS_WITH(wrong.adopt_existing({written[1].entry}),
+                      Catch::Contains("has no dataset /contacts/force"));
+    CHECK(wrong.entries().empty());
+  }
+}
+
+TEST_CASE("inconsistent contact or bond arrays on one rank make every rank throw before writing",
+          "[mpi][io][snapshot]") {
+  const int size = world_size();
+  DYNAMIC_SECTION("on " << size << " ranks") {
+    const fs::path dir = output_root() / "bad_kinds";
+    SnapshotWriter writer(MPI_COMM_WORLD, dir);
+    FrameArrays contacts_off(world_rank(), size, 0);
+    if (world_rank() == size - 1) contacts_off.contacts.force.push_back(1.0);
+    CHECK_THROWS_AS(writer.write(contacts_off.view(), 1, 0.0), dem::core::InvariantError);
+    FrameArrays bonds_off(world_rank(), size, 0);
+    if (world_rank() == 0) bonds_off.bonds.broken.push_back(1);
+    CHECK_THROWS_AS(writer.write(bonds_off.view(), 2, 0.0), dem::core::InvariantError);
+    CHECK(writer.entries().empty());
+    if (world_rank() == 0) CHECK(fs::is_empty(dir));
   }
 }
 

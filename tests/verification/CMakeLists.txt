@@ -31,3 +31,26 @@ if(PVPYTHON)
   set_tests_properties(verification_snapshots_paraview PROPERTIES TIMEOUT 300 LABELS verification
                        ENVIRONMENT "${DEM_MPI_ENV}")
 endif()
+
+# Contacts, bonds and walls of a real 2-rank run: every kind opens in ParaView's own reader with
+# the counts the files hold (and summary.json's contact and bond counts at the last step), and
+# docs/tools/render_snapshot.py renders it to a picture that is not blank.
+if(PVPYTHON)
+  add_test(NAME verification_snapshot_kinds_paraview_np2
+           COMMAND bash -c "rm -rf snapshot_scene && ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_scene.toml --out snapshot_scene --quiet && ${PVPYTHON} ${PROJECT_SOURCE_DIR}/tests/mpi/check_snapshot_kinds_paraview.py snapshot_scene --require contacts bonds walls --summary snapshot_scene/summary.json")
+  set_tests_properties(verification_snapshot_kinds_paraview_np2 PROPERTIES TIMEOUT 300
+                       LABELS verification PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}"
+                       FIXTURES_SETUP snapshot_scene)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME verification_snapshot_render_np2
+             COMMAND bash -c "rm -f snapshot_scene.png && ${XVFB_RUN} -a -n $((100 + RANDOM % 800)) ${PVPYTHON} ${PROJECT_SOURCE_DIR}/docs/tools/render_snapshot.py snapshot_scene snapshot_scene.png --bonds --cut y --size 800 600 && ${PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_png_not_blank.py snapshot_scene.png --size 800 600")
+    # A random first display number: `xvfb-run -a` started at the same moment elsewhere on the
+    # machine picks the same free display and one of the two loses the X server.
+    set_tests_properties(verification_snapshot_render_np2 PROPERTIES TIMEOUT 300
+                         LABELS verification FIXTURES_REQUIRED snapshot_scene
+                         RESOURCE_LOCK xvfb)
+  else()
+    message(STATUS "xvfb-run not found: the snapshot rendering test is skipped")
+  endif()
+endif()
