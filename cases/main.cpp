@@ -3,6 +3,7 @@
 //   dem check CASE.toml        dem info CHECKPOINT.h5
 // Exit codes: 0 success (also a run stopped at a checkpoint to be continued), 2 bad input
 // (config, mesh, data file, checkpoint, command line), 1 runtime fault.
+#include <malloc.h>
 #include <mpi.h>
 
 #include <cstdio>
@@ -62,6 +63,11 @@ int run_main(int argc, char** argv, int rank) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Freed memory stays with the process for the next use: the big temporary arrays of rebuilds
+  // and checkpoints then do not page-fault afresh every time (the first touch of a page costs
+  // more than writing it, on virtual machines several times more).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   MPI_Init(&argc, &argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "io/checkpoint.hpp"
 #include "io/checkpoint_file.hpp"
@@ -44,8 +45,14 @@ struct Group {
   }
 };
 
-void fail_if(bool bad, const CheckpointFile& f, const std::string& what) {
-  if (bad) throw InputError(str(f.where(), ": ", what));
+// what: the message, or a callable that makes it (inside loops: only made when it fails).
+template <typename Message>
+void fail_if(bool bad, const CheckpointFile& f, Message&& what) {
+  if (!bad) return;
+  if constexpr (std::is_invocable_v<Message>)
+    throw InputError(str(f.where(), ": ", what()));
+  else
+    throw InputError(str(f.where(), ": ", what));
 }
 
 bool contains(const std::vector<std::int64_t>& sorted, std::int64_t v) {
@@ -75,16 +82,22 @@ std::vector<par::BodyRecord> read_bodies(const CheckpointFile& f, std::size_t te
     for (int c = 0; c < 4; ++c) r.q[c] = q[4 * b + c];
     r.mass = mass[b], r.scale = scale[b], r.tmpl = tmpl[b], r.material = material[b];
     r.dof = dof[b];
-    const double qn = std::sqrt(r.q[0] * r.q[0] + r.q[1] * r.q[1] + r.q[2] * r.q[2] + r.q[3] * r.q[3]);
-    const std::string body = str("body ", r.gid, " (row ", b, ")");
-    fail_if(r.gid < 0 || r.gid >= (std::int64_t{1} << 47), f, body + ": global id out of range");
+    const double qn =
+        std::sqrt(r.q[0] * r.q[0] + r.q[1] * r.q[1] + r.q[2] * r.q[2] + r.q[3] * r.q[3]);
+    const auto body = [&] { return str("body ", r.gid, " (row ", b, ")"); };
+    fail_if(r.gid < 0 || r.gid >= (std::int64_t{1} << 47), f,
+            [&] { return body() + ": global id out of range"; });
     fail_if(r.tmpl < 0 || static_cast<std::size_t>(r.tmpl) >= templates, f,
-            str(body, ": template ", r.tmpl, " of ", templates));
-    fail_if(r.material < 0 || static_cast<std::size_t>(r.material) >= materials, f,
-            str(body, ": material ", r.material, " of ", materials, " in the config"));
+            [&] { return str(body(), ": template ", r.tmpl, " of ", templates); });
+    fail_if(r.material < 0 || static_cast<std::size_t>(r.material) >= materials, f, [&] {
+      return str(body(), ": material ", r.material, " of ", materials, " in the config");
+    });
     fail_if(!(r.mass > 0.0) || !(r.scale > 0.0) || !(std::fabs(qn - 1.0) < 1e-6) ||
                 !std::isfinite(r.x[0] + r.x[1] + r.x[2]) || r.dof > core::kFixAll,
-            f, body + ": mass, scale, orientation, position or fixed-dof flags are not valid");
+            f, [&] {
+              return body() +
+                     ": mass, scale, orientation, position or fixed-dof flags are not valid";
+            });
   }
   return bodies;
 }
@@ -102,9 +115,10 @@ core::RebuildReference read_reference(const CheckpointFile& f,
   fail_if(g.n != pebbles, f,
           str("/pebble_reference has ", g.n, " pebbles, the bodies have ", pebbles));
   fail_if(!strictly_increasing(ref.key), f, "/pebble_reference/key is not sorted");
+  ref.x.reserve(ref.key.size());
   for (std::int64_t i = 0; i < g.n; ++i) {
     fail_if(!contains(gids, ref.key[i] >> 16), f,
-            str("/pebble_reference: pebble key ", ref.key[i], " of no body"));
+            [&] { return str("/pebble_reference: pebble key ", ref.key[i], " of no body"); });
     ref.x.push_back(Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]));
   }
   return ref;
@@ -117,12 +131,14 @@ std::vector<core::KeyedHistory> read_contacts(const CheckpointFile& f,
   const auto fs_ = g.d("fs", 3), fn = g.d("fn", 1);
   const auto flags = g.u8("flags");
   std::vector<core::KeyedHistory> out;
+  out.reserve(g.n);
   for (std::int64_t k = 0; k < g.n; ++k) {
     fail_if(!(key1[k] < key2[k]) || !contains(gids, key1[k] >> 16) ||
-                !contains(gids, key2[k] >> 16) || (k > 0 && !(std::pair(key1[k - 1], key2[k - 1]) <
-                                                              std::pair(key1[k], key2[k]))),
-            f, str("/contacts row ", k, ": keys out of order or of no body"));
-    ContactRecord r{key1[k], key2[k], {fs_[3 * k], fs_[3 * k + 1], fs_[3 * k + 2]}, fn[k], flags[k]};
+                !contains(gids, key2[k] >> 16) ||
+                (k > 0 && !(std::pair(key1[k - 1], key2[k - 1]) < std::pair(key1[k], key2[k]))),
+            f, [&] { return str("/contacts row ", k, ": keys out of order or of no body"); });
+    ContactRecord r{
+        key1[k], key2[k], {fs_[3 * k], fs_[3 * k + 1], fs_[3 * k + 2]}, fn[k], flags[k]};
     out.push_back(from_record(r));
   }
   return out;
@@ -139,11 +155,14 @@ std::vector<core::KeyedWallHistory> read_wall_contacts(const CheckpointFile& f,
   const auto fs_ = g.d("fs", 3 * kT), fn = g.d("fn", kT), normal = g.d("normal", 3 * kT);
   const auto flags = g.u8("flags", kT);
   std::vector<core::KeyedWallHistory> out;
+  out.reserve(g.n);
   for (std::int64_t k = 0; k < g.n; ++k) {
     fail_if(!contains(gids, key[k] >> 16) || wall[k] < 0 ||
                 static_cast<std::size_t>(wall[k]) >= walls || n_touch[k] > kT,
-            f, str("/wall_contacts row ", k, ": pebble of no body, wall ", wall[k], " of ", walls,
-                   " or ", int(n_touch[k]), " touches"));
+            f, [&] {
+              return str("/wall_contacts row ", k, ": pebble of no body, wall ", wall[k], " of ",
+                         walls, " or ", int(n_touch[k]), " touches");
+            });
     WallContactRecord r{};
     r.pebble_key = key[k], r.wall = wall[k], r.n_touch = n_touch[k];
     for (int t = 0; t < kT; ++t) {
@@ -168,12 +187,15 @@ std::vector<core::Bond> read_bonds(const CheckpointFile& f, const std::vector<st
   const auto fs_ = g.d("fs", 3), mb = g.d("mb", 3), normal = g.d("normal", 3);
   const auto fn = g.d("fn", 1), mt = g.d("mt", 1);
   std::vector<core::Bond> out;
+  out.reserve(g.n);
   for (std::int64_t k = 0; k < g.n; ++k) {
     fail_if(!(key1[k] < key2[k]) || !contains(gids, key1[k] >> 16) ||
                 !contains(gids, key2[k] >> 16) || model[k] < 0 ||
                 static_cast<std::size_t>(model[k]) >= models || state[k] < 1 || state[k] > 3,
-            f, str("/bonds row ", k, ": keys of no body, model ", model[k], " of ", models,
-                   " or state ", int(state[k])));
+            f, [&] {
+              return str("/bonds row ", k, ": keys of no body, model ", model[k], " of ", models,
+                         " or state ", int(state[k]));
+            });
     BondRecord r{key1[k], key2[k], model[k], state[k], {}, {}, {}, fn[k], mt[k]};
     for (int c = 0; c < 3; ++c)
       r.fs[c] = fs_[3 * k + c], r.mb[c] = mb[3 * k + c], r.normal[c] = normal[3 * k + c];
@@ -190,9 +212,13 @@ std::vector<core::BondBreak> read_breaks(const CheckpointFile& f) {
   const auto mode = g.u8("mode");
   std::vector<core::BondBreak> out;
   for (std::int64_t k = 0; k < g.n; ++k)
-    out.push_back(from_record(BondBreakRecord{
-        time[k], key1[k], key2[k], mode[k], sigma[k], tau[k],
-        {point[3 * k], point[3 * k + 1], point[3 * k + 2]}}));
+    out.push_back(from_record(BondBreakRecord{time[k],
+                                              key1[k],
+                                              key2[k],
+                                              mode[k],
+                                              sigma[k],
+                                              tau[k],
+                                              {point[3 * k], point[3 * k + 1], point[3 * k + 2]}}));
   return out;
 }
 
@@ -287,8 +313,8 @@ CaseProgress read_progress(const CheckpointFile& f) {
   const auto wall = f.doubles("case/completed_wall_seconds", 1, s);
   const auto measures = f.doubles("case/completed_measures", 12, s);
   for (std::int64_t k = 0; k < s; ++k)
-    p.completed.push_back({names[k], reasons[k], steps[k], time[k], wall[k],
-                           measures_from_row(&measures[12 * k])});
+    p.completed.push_back(
+        {names[k], reasons[k], steps[k], time[k], wall[k], measures_from_row(&measures[12 * k])});
   p.selection_names = f.lines_attribute("/case", "selection_names");
   const auto nsel = static_cast<std::int64_t>(p.selection_names.size());
   const auto first = f.int64s("case/selection_first", 1, nsel + 1);
@@ -318,22 +344,24 @@ CaseProgress read_checkpoint(const fs::path& file, const CheckpointExpectation& 
   const CheckpointFile f(file);
   CaseProgress progress = read_progress(f);
   fail_if(progress.case_name != expect.case_name, f,
-          str("written by case '", progress.case_name, "', this config is case '",
-              expect.case_name, "'"));
+          str("written by case '", progress.case_name, "', this config is case '", expect.case_name,
+              "'"));
   if (progress.config_hash != expect.config_hash) {
     const std::string what = str("written with config hash ", progress.config_hash,
-                                 ", the config and --set values now hash to ",
-                                 expect.config_hash);
+                                 ", the config and --set values now hash to ", expect.config_hash);
     fail_if(!expect.allow_config_change, f,
-            what + "; restart with the config it was written with, or pass "
-                   "--allow-config-change to continue anyway (not bit for bit)");
+            what +
+                "; restart with the config it was written with, or pass "
+                "--allow-config-change to continue anyway (not bit for bit)");
     warnings.push_back(str(f.where(), ": ", what, " (allowed by --allow-config-change)"));
   }
   const auto stages = static_cast<std::int64_t>(expect.stage_names.size());
-  fail_if(progress.stage < 0 || progress.stage > stages ||
-              (progress.stage < stages && progress.stage_name != expect.stage_names[progress.stage]),
-          f, str("is at stage ", progress.stage, " '", progress.stage_name, "'; the config has ",
-                 stages, " stages ", list(expect.stage_names)));
+  fail_if(
+      progress.stage < 0 || progress.stage > stages ||
+          (progress.stage < stages && progress.stage_name != expect.stage_names[progress.stage]),
+      f,
+      str("is at stage ", progress.stage, " '", progress.stage_name, "'; the config has ", stages,
+          " stages ", list(expect.stage_names)));
 
   // Everything is read and checked before the state changes.
   std::vector<core::ClumpTemplate> templates = read_templates(f, state.templates);
@@ -354,8 +382,9 @@ CaseProgress read_checkpoint(const fs::path& file, const CheckpointExpectation& 
   const double dt_prev = f.double_attribute("/", "dt_prev");
   const double dt_critical = f.double_attribute("/", "dt_critical");
   const std::int64_t rebuilds = f.int_attribute("/", "rebuilds");
-  fail_if(step < 0 || !(dt > 0.0) || !(dt_prev > 0.0) || !std::isfinite(time), f,
-          str("step ", step, ", dt ", dt, ", dt_prev ", dt_prev, ", time ", time, " are not valid"));
+  fail_if(
+      step < 0 || !(dt > 0.0) || !(dt_prev > 0.0) || !std::isfinite(time), f,
+      str("step ", step, ", dt ", dt, ", dt_prev ", dt_prev, ", time ", time, " are not valid"));
 
   state.templates = std::move(templates);
   core::BodyStore& bd = state.bodies;
@@ -399,8 +428,8 @@ std::string describe_checkpoint(const fs::path& file) {
     const CaseProgress p = read_progress(f);
     out << "  stage " << p.stage << " '" << p.stage_name << "': " << p.stage_steps
         << " steps done (" << p.stage_time << " s simulated); " << p.completed.size()
-        << " stage(s) finished; " << p.jobs << " job(s), " << p.wall_seconds
-        << " s wall so far; " << p.snapshots.size() << " snapshot(s)\n";
+        << " stage(s) finished; " << p.jobs << " job(s), " << p.wall_seconds << " s wall so far; "
+        << p.snapshots.size() << " snapshot(s)\n";
   }
   out << "  datasets:\n";
   for (const CheckpointFile::DatasetInfo& d : f.datasets()) {

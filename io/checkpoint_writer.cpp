@@ -42,21 +42,52 @@ std::string joined_lines(const std::vector<std::string>& lines) {
   return text;
 }
 
+// Sorts records by `less` through an index (records may be a few hundred bytes each).
+template <typename R, typename Less>
+std::vector<R> sorted(std::vector<R> records, Less less) {
+  if (std::is_sorted(records.begin(), records.end(), less)) return records;
+  std::vector<std::uint32_t> order(records.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return less(records[a], records[b]); });
+  // Apply the permutation in place, cycle by cycle (no second array of records).
+  for (std::size_t start = 0; start < order.size(); ++start) {
+    if (order[start] == start) continue;
+    R held = records[start];
+    std::size_t at = start;
+    for (std::size_t from = order[at]; from != start; from = order[at]) {
+      records[at] = records[from];
+      order[at] = static_cast<std::uint32_t>(at);
+      at = from;
+    }
+    records[at] = held;
+    order[at] = static_cast<std::uint32_t>(at);
+  }
+  return records;
+}
+
 // Sends each record to the rank that writes its range of global ids (rank r: gids in
 // [r (g+1) / P, (r+1) (g+1) / P) for the largest gid g), then sorts them there by `less`.
+// Records that stay on this rank do not go through MPI.
 template <typename R, typename GidOf, typename Less>
-std::vector<R> route_to_writer(MPI_Comm comm, const std::vector<R>& records, std::int64_t gid_max,
+std::vector<R> route_to_writer(MPI_Comm comm, std::vector<R> records, std::int64_t gid_max,
                                GidOf gid_of, Less less) {
-  int size = 1;
+  int size = 1, rank = 0;
   h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
+  h5::mpi_ok(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
+  if (size == 1) return sorted(std::move(records), less);
   std::vector<std::vector<R>> out(size);
+  std::vector<R> mine;
   const auto span = static_cast<__int128>(gid_max) + 1;
-  for (const R& r : records)
-    out[static_cast<int>(static_cast<__int128>(gid_of(r)) * size / span)].push_back(r);
+  for (const R& r : records) {
+    const int dest = static_cast<int>(static_cast<__int128>(gid_of(r)) * size / span);
+    (dest == rank ? mine : out[dest]).push_back(r);
+  }
+  records = {};
   std::int64_t bytes = 0, messages = 0;
-  std::vector<R> mine = par::exchange(comm, MPI_COMM_NULL, {}, out, nullptr, &bytes, &messages);
-  std::sort(mine.begin(), mine.end(), less);
-  return mine;
+  const std::vector<R> in = par::exchange(comm, MPI_COMM_NULL, {}, out, nullptr, &bytes, &messages);
+  mine.insert(mine.end(), in.begin(), in.end());
+  return sorted(std::move(mine), less);
 }
 
 // Gathers records on rank 0 (replicated logs written once).
@@ -74,18 +105,23 @@ std::vector<R> gather_on_root(MPI_Comm comm, const std::vector<R>& records) {
 class GroupWriter {
  public:
   GroupWriter(MPI_Comm comm, hid_t file, hid_t transfer, const std::string& name,
-              std::int64_t local)
+              std::int64_t local, std::vector<double>& scratch)
       : group_(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                "H5Gcreate2 " + name),
         transfer_(transfer),
         name_(name),
-        slab_(h5::find_slab(comm, local)) {}
+        slab_(h5::find_slab(comm, local)),
+        scratch_(scratch) {}
 
+  // The column goes through one buffer reused by every column of the file: fresh large
+  // allocations cost a page fault per 4 KiB, more than the write itself.
   template <typename T, typename R, typename Get>
   void column(const char* name, Type type, int width, const std::vector<R>& records, Get get) {
-    std::vector<T> values(records.size() * width);
-    for (std::size_t i = 0; i < records.size(); ++i) get(records[i], &values[i * width]);
-    h5::write_slab(group_.get(), transfer_, name, type, width, values.data(), slab_);
+    const std::size_t bytes = records.size() * width * sizeof(T);
+    if (scratch_.size() * sizeof(double) < bytes) scratch_.resize(bytes / sizeof(double) + 1);
+    T* values = reinterpret_cast<T*>(scratch_.data());
+    for (std::size_t i = 0; i < records.size(); ++i) get(records[i], values + i * width);
+    h5::write_slab(group_.get(), transfer_, name, type, width, values, slab_);
   }
   hid_t get() const { return group_.get(); }
   void close() { group_.close("H5Gclose " + name_); }
@@ -95,14 +131,17 @@ class GroupWriter {
   hid_t transfer_;
   std::string name_;
   Slab slab_;
+  std::vector<double>& scratch_;
 };
 
 void copy3(double* out, const double* in) { std::copy(in, in + 3, out); }
 
-void write_bodies(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<par::BodyRecord>& rs) {
+void write_bodies(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<par::BodyRecord>& rs,
+                  std::vector<double>& scratch) {
   using R = par::BodyRecord;
-  GroupWriter g(comm, file, xfer, "bodies", static_cast<std::int64_t>(rs.size()));
-  g.column<std::int64_t>("gid", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.gid; });
+  GroupWriter g(comm, file, xfer, "bodies", static_cast<std::int64_t>(rs.size()), scratch);
+  g.column<std::int64_t>("gid", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.gid; });
   g.column<double>("x", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.x); });
   g.column<double>("q", Type::kFloat64, 4, rs,
                    [](const R& r, double* o) { std::copy(r.q, r.q + 4, o); });
@@ -122,24 +161,31 @@ void write_bodies(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<par::
                          [](const R& r, std::int32_t* o) { *o = r.tmpl; });
   g.column<std::int32_t>("material", Type::kInt32, 1, rs,
                          [](const R& r, std::int32_t* o) { *o = r.material; });
-  g.column<std::uint8_t>("dof", Type::kUint8, 1, rs, [](const R& r, std::uint8_t* o) { *o = r.dof; });
+  g.column<std::uint8_t>("dof", Type::kUint8, 1, rs,
+                         [](const R& r, std::uint8_t* o) { *o = r.dof; });
   g.close();
 }
 
 void write_pebble_reference(MPI_Comm comm, hid_t file, hid_t xfer,
-                            const std::vector<PebbleReferenceRecord>& rs) {
+                            const std::vector<PebbleReferenceRecord>& rs,
+                            std::vector<double>& scratch) {
   using R = PebbleReferenceRecord;
-  GroupWriter g(comm, file, xfer, "pebble_reference", static_cast<std::int64_t>(rs.size()));
-  g.column<std::int64_t>("key", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key; });
+  GroupWriter g(comm, file, xfer, "pebble_reference", static_cast<std::int64_t>(rs.size()),
+                scratch);
+  g.column<std::int64_t>("key", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key; });
   g.column<double>("x", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.x); });
   g.close();
 }
 
-void write_contacts(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<ContactRecord>& rs) {
+void write_contacts(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<ContactRecord>& rs,
+                    std::vector<double>& scratch) {
   using R = ContactRecord;
-  GroupWriter g(comm, file, xfer, "contacts", static_cast<std::int64_t>(rs.size()));
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key2; });
+  GroupWriter g(comm, file, xfer, "contacts", static_cast<std::int64_t>(rs.size()), scratch);
+  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key1; });
+  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key2; });
   g.column<double>("fs", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.fs); });
   g.column<double>("fn", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.fn; });
   g.column<std::uint8_t>("flags", Type::kUint8, 1, rs,
@@ -148,13 +194,14 @@ void write_contacts(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<Con
 }
 
 void write_wall_contacts(MPI_Comm comm, hid_t file, hid_t xfer,
-                         const std::vector<WallContactRecord>& rs) {
+                         const std::vector<WallContactRecord>& rs, std::vector<double>& scratch) {
   using R = WallContactRecord;
   constexpr int kT = core::kMaxWallTouches;
-  GroupWriter g(comm, file, xfer, "wall_contacts", static_cast<std::int64_t>(rs.size()));
+  GroupWriter g(comm, file, xfer, "wall_contacts", static_cast<std::int64_t>(rs.size()), scratch);
   g.column<std::int64_t>("pebble_key", Type::kInt64, 1, rs,
                          [](const R& r, std::int64_t* o) { *o = r.pebble_key; });
-  g.column<std::int32_t>("wall", Type::kInt32, 1, rs, [](const R& r, std::int32_t* o) { *o = r.wall; });
+  g.column<std::int32_t>("wall", Type::kInt32, 1, rs,
+                         [](const R& r, std::int32_t* o) { *o = r.wall; });
   g.column<std::uint8_t>("n_touch", Type::kUint8, 1, rs,
                          [](const R& r, std::uint8_t* o) { *o = r.n_touch; });
   g.column<double>("fs", Type::kFloat64, 3 * kT, rs,
@@ -169,12 +216,16 @@ void write_wall_contacts(MPI_Comm comm, hid_t file, hid_t xfer,
   g.close();
 }
 
-void write_bonds(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<BondRecord>& rs) {
+void write_bonds(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<BondRecord>& rs,
+                 std::vector<double>& scratch) {
   using R = BondRecord;
-  GroupWriter g(comm, file, xfer, "bonds", static_cast<std::int64_t>(rs.size()));
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key2; });
-  g.column<std::int32_t>("model", Type::kInt32, 1, rs, [](const R& r, std::int32_t* o) { *o = r.model; });
+  GroupWriter g(comm, file, xfer, "bonds", static_cast<std::int64_t>(rs.size()), scratch);
+  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key1; });
+  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key2; });
+  g.column<std::int32_t>("model", Type::kInt32, 1, rs,
+                         [](const R& r, std::int32_t* o) { *o = r.model; });
   g.column<std::uint8_t>("state", Type::kUint8, 1, rs,
                          [](const R& r, std::uint8_t* o) { *o = r.state; });
   g.column<double>("fs", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.fs); });
@@ -187,23 +238,27 @@ void write_bonds(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<BondRe
 }
 
 void write_bond_breaks(MPI_Comm comm, hid_t file, hid_t xfer,
-                       const std::vector<BondBreakRecord>& rs) {
+                       const std::vector<BondBreakRecord>& rs, std::vector<double>& scratch) {
   using R = BondBreakRecord;
-  GroupWriter g(comm, file, xfer, "bond_breaks", static_cast<std::int64_t>(rs.size()));
+  GroupWriter g(comm, file, xfer, "bond_breaks", static_cast<std::int64_t>(rs.size()), scratch);
   g.column<double>("time", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.time; });
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs, [](const R& r, std::int64_t* o) { *o = r.key2; });
-  g.column<std::uint8_t>("mode", Type::kUint8, 1, rs, [](const R& r, std::uint8_t* o) { *o = r.mode; });
+  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key1; });
+  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
+                         [](const R& r, std::int64_t* o) { *o = r.key2; });
+  g.column<std::uint8_t>("mode", Type::kUint8, 1, rs,
+                         [](const R& r, std::uint8_t* o) { *o = r.mode; });
   g.column<double>("sigma", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.sigma; });
   g.column<double>("tau", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.tau; });
-  g.column<double>("point", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.point); });
+  g.column<double>("point", Type::kFloat64, 3, rs,
+                   [](const R& r, double* o) { copy3(o, r.point); });
   g.close();
 }
 
 // Replicated values: rank 0 writes them, the others take part with empty selections.
 template <typename T>
-void write_replicated(MPI_Comm comm, int rank, hid_t group, hid_t xfer, const char* name,
-                      Type type, int width, const std::vector<T>& values) {
+void write_replicated(MPI_Comm comm, int rank, hid_t group, hid_t xfer, const char* name, Type type,
+                      int width, const std::vector<T>& values) {
   const std::int64_t rows = static_cast<std::int64_t>(values.size()) / width;
   const Slab slab = h5::find_slab(comm, rank == 0 ? rows : 0);
   h5::write_slab(group, xfer, name, type, width, rank == 0 ? values.data() : nullptr, slab);
@@ -270,10 +325,18 @@ void write_walls(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const core::St
 }
 
 std::vector<double> measures_row(const core::Measures& m) {
-  return {static_cast<double>(m.bodies), static_cast<double>(m.contacts),
-          static_cast<double>(m.wall_contacts), static_cast<double>(m.candidate_pairs),
-          m.kinetic_energy, m.mean_unbalanced_force, m.mean_contact_force, m.max_contact_force,
-          m.unbalanced_ratio, m.coordination, m.max_speed, m.imbalance};
+  return {static_cast<double>(m.bodies),
+          static_cast<double>(m.contacts),
+          static_cast<double>(m.wall_contacts),
+          static_cast<double>(m.candidate_pairs),
+          m.kinetic_energy,
+          m.mean_unbalanced_force,
+          m.mean_contact_force,
+          m.max_contact_force,
+          m.unbalanced_ratio,
+          m.coordination,
+          m.max_speed,
+          m.imbalance};
 }
 
 void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgress& p) {
@@ -354,6 +417,8 @@ LocalRecords collect(const core::State& s) {
   const core::PebbleStore& pb = s.pebbles;
   std::vector<core::Gid> owned(bd.gid.begin(), bd.gid.begin() + bd.n_owned);
   std::sort(owned.begin(), owned.end());
+  l.bodies.reserve(bd.n_owned);
+  l.pebbles.reserve(pb.n_owned);
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     l.bodies.push_back(par::pack_body(bd, b));
     l.gid_max = std::max(l.gid_max, bd.gid[b]);
@@ -364,7 +429,9 @@ LocalRecords collect(const core::State& s) {
     l.pebbles.push_back(r);
   }
   // A pair spanning two ranks is held on both: the owner of its side-1 body writes it.
-  for (const core::KeyedHistory& h : core::save_histories(s.pairs, pb))
+  const std::vector<core::KeyedHistory> histories = core::save_histories(s.pairs, pb);
+  l.contacts.reserve(histories.size());
+  for (const core::KeyedHistory& h : histories)
     if (std::binary_search(owned.begin(), owned.end(), h.key1 >> 16))
       l.contacts.push_back(to_record(h));
   for (const core::KeyedWallHistory& h : core::save_wall_histories(s.wall_contacts, pb))
@@ -382,26 +449,27 @@ bool by_keys(const R& a, const R& b) {
 }
 
 void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State& s,
-                const CaseProgress& p, const LocalRecords& local) {
+                const CaseProgress& p, LocalRecords local) {
   std::int64_t gid_max = local.gid_max;
   h5::mpi_ok(MPI_Allreduce(MPI_IN_PLACE, &gid_max, 1, MPI_INT64_T, MPI_MAX, comm), "MPI_Allreduce");
   const auto bodies = route_to_writer(
-      comm, local.bodies, gid_max, [](const par::BodyRecord& r) { return r.gid; },
+      comm, std::move(local.bodies), gid_max, [](const par::BodyRecord& r) { return r.gid; },
       [](const par::BodyRecord& a, const par::BodyRecord& b) { return a.gid < b.gid; });
   const auto pebbles = route_to_writer(
-      comm, local.pebbles, gid_max, [](const PebbleReferenceRecord& r) { return r.key >> 16; },
+      comm, std::move(local.pebbles), gid_max,
+      [](const PebbleReferenceRecord& r) { return r.key >> 16; },
       [](const PebbleReferenceRecord& a, const PebbleReferenceRecord& b) { return a.key < b.key; });
   const auto contacts = route_to_writer(
-      comm, local.contacts, gid_max, [](const ContactRecord& r) { return r.key1 >> 16; },
+      comm, std::move(local.contacts), gid_max, [](const ContactRecord& r) { return r.key1 >> 16; },
       by_keys<ContactRecord>);
   const auto walls = route_to_writer(
-      comm, local.wall_contacts, gid_max,
+      comm, std::move(local.wall_contacts), gid_max,
       [](const WallContactRecord& r) { return r.pebble_key >> 16; },
       [](const WallContactRecord& a, const WallContactRecord& b) {
         return a.pebble_key != b.pebble_key ? a.pebble_key < b.pebble_key : a.wall < b.wall;
       });
   const auto bonds = route_to_writer(
-      comm, local.bonds, gid_max, [](const BondRecord& r) { return r.key1 >> 16; },
+      comm, std::move(local.bonds), gid_max, [](const BondRecord& r) { return r.key1 >> 16; },
       by_keys<BondRecord>);
   auto breaks = gather_on_root(comm, local.breaks);
   std::sort(breaks.begin(), breaks.end(), [](const BondBreakRecord& a, const BondBreakRecord& b) {
@@ -427,12 +495,13 @@ void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State
   h5::write_attribute(f, "rebuilds", Type::kInt64, &rebuilds);
   h5::write_attribute(f, "ranks", Type::kInt64, &ranks);
 
-  write_bodies(comm, f, x, bodies);
-  write_pebble_reference(comm, f, x, pebbles);
-  write_contacts(comm, f, x, contacts);
-  write_wall_contacts(comm, f, x, walls);
-  write_bonds(comm, f, x, bonds);
-  write_bond_breaks(comm, f, x, breaks);
+  std::vector<double> scratch;  // one column buffer for the whole file
+  write_bodies(comm, f, x, bodies, scratch);
+  write_pebble_reference(comm, f, x, pebbles, scratch);
+  write_contacts(comm, f, x, contacts, scratch);
+  write_wall_contacts(comm, f, x, walls, scratch);
+  write_bonds(comm, f, x, bonds, scratch);
+  write_bond_breaks(comm, f, x, breaks, scratch);
   write_templates(comm, rank, f, x, s);
   write_walls(comm, rank, f, x, s);
   write_case(comm, rank, f, x, p);
@@ -470,8 +539,7 @@ void publish(const fs::path& dir, const fs::path& partial, const std::string& na
     const std::string n = e.path().filename().string();
     if (n.rfind(kPrefix, 0) == 0 && e.path().extension() == ".h5") names.push_back(n);
     // A .partial left by a run that was killed while writing is never complete: remove it.
-    if (n.rfind(kPrefix, 0) == 0 && n.size() > 8 && n.ends_with(".partial") &&
-        e.path() != partial)
+    if (n.rfind(kPrefix, 0) == 0 && n.size() > 8 && n.ends_with(".partial") && e.path() != partial)
       fs::remove(e.path());
   }
   std::sort(names.begin(), names.end());  // zero-padded steps: by step
@@ -498,8 +566,7 @@ CheckpointWritten write_checkpoint(MPI_Comm comm, const core::State& state,
     written.bytes = static_cast<std::int64_t>(fs::file_size(written.path));
   });
   h5::mpi_ok(MPI_Bcast(&written.bytes, 1, MPI_INT64_T, 0, comm), "MPI_Bcast");
-  written.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  written.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return written;
 }
 
@@ -508,7 +575,8 @@ fs::path latest_checkpoint(const fs::path& dir) {
   std::ifstream in(latest);
   std::string name;
   if (!in || !std::getline(in, name) || name.empty())
-    throw core::InputError(str("--restart latest: no checkpoint in ", dir.string(), " (", latest.string(),
+    throw core::InputError(str("--restart latest: no checkpoint in ", dir.string(), " (",
+                               latest.string(),
                                " is missing or empty); run without --restart to start afresh"));
   return dir / name;
 }
