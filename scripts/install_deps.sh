@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project builds and tests with. Idempotent: when every
 # package is already installed it only checks (no apt-get update, no network).
-# Usage: scripts/install_deps.sh [--peers] [--paraview] [--plots]
+# Usage: scripts/install_deps.sh [--peers] [--paraview] [--plots] [--slurm]
 #   --peers     also the peer codes for the benchmarks (LAMMPS, LIGGGHTS, YADE)
 #   --paraview  also ParaView (pvpython) for the snapshot reader test and the pictures
 #   --plots     also matplotlib for the case plots (cases/geogrid_tensile/run.sh)
+#   --slurm     also Slurm and munge for the job-chain test (cluster/test_chain.sh)
 set -euo pipefail
 packages=(build-essential cmake openmpi-bin libopenmpi-dev libeigen3-dev libhdf5-openmpi-dev
           hdf5-tools libmetis-dev catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
@@ -14,7 +15,8 @@ for arg in "$@"; do
     --peers) packages+=(lammps liggghts yade) ;;
     --paraview) packages+=(paraview python3-paraview) ;;
     --plots) packages+=(python3-matplotlib) ;;
-    *) echo "install_deps.sh: unknown option '$arg' (allowed: --peers --paraview --plots)" >&2; exit 2 ;;
+    --slurm) packages+=(slurm-wlm munge) ;;
+    *) echo "install_deps.sh: unknown option '$arg' (allowed: --peers --paraview --plots --slurm)" >&2; exit 2 ;;
   esac
 done
 missing=()

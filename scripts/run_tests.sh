@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds, and runs the whole test suite (unit, MPI,
-# regression, verification) through ctest. This is what CI runs (.ci/run).
+# regression, verification, equivalence, the Slurm job chain) through ctest. This is what CI
+# runs (.ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install_deps.sh --paraview
+scripts/install_deps.sh --paraview --slurm
 scripts/build.sh
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

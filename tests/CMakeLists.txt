@@ -11,3 +11,15 @@ add_subdirectory(mpi)
 add_subdirectory(regression)
 add_subdirectory(verification)
 add_subdirectory(equivalence)
+
+# The default case as a chain of >= 3 Slurm jobs on a single-node Slurm that the test sets up
+# (cluster/test_chain.sh; root, Debian's slurm-wlm and munge): the final state_hash equals an
+# uninterrupted run's. Alone on the machine: it starts daemons and uses both cores.
+find_program(SBATCH_EXECUTABLE sbatch)
+if(SBATCH_EXECUTABLE)
+  add_test(NAME cluster_slurm_job_chain COMMAND bash ${PROJECT_SOURCE_DIR}/cluster/test_chain.sh)
+  set_tests_properties(cluster_slurm_job_chain PROPERTIES LABELS cluster TIMEOUT 1500 RUN_SERIAL TRUE
+                       ENVIRONMENT "DEM=$<TARGET_FILE:dem>;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+else()
+  message(STATUS "sbatch not found: the Slurm job-chain test is skipped (scripts/install_deps.sh --slurm)")
+endif()

@@ -72,6 +72,11 @@ for i in $(seq 1 "$kills"); do
 done
 mpirun -np 2 "$dem" run "$config" --out "$out" "${args[@]}" --restart latest >> "$work/crashed.log" 2>&1 ||
   { tail -20 "$work/crashed.log"; echo "FAIL: the final restart"; exit 1; }
+# output.checkpoint_keep (default 2): only the newest two stay; no .partial survives a publish.
+kept=$(find "$out/checkpoints" -name 'checkpoint_*.h5' | wc -l)
+stale=$(find "$out/checkpoints" -name '*.partial' | wc -l)
+[ "$kept" -eq 2 ] && [ "$stale" -eq 0 ] ||
+  { ls -l "$out/checkpoints"; echo "FAIL: $kept checkpoints kept (expected 2), $stale .partial left"; exit 1; }
 /usr/bin/python3 - "$work" "$killed" "$during_write" "$kills" "$reference_seconds" <<'PY'
 import json, sys
 work, killed, during, wanted, seconds = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
