@@ -22,18 +22,30 @@ void apply_stage_settings(RunContext& run, const io::StageConfig& stage) {
   s.laws.build(s.materials, s.pair_overrides);
   s.local_damping_override = stage.local_damping.value_or(-1.0);
   s.gravity = stage.gravity.value_or(run.config.gravity);
+  // Servo-controlled walls of this stage (the others: none); their reactions every step.
+  s.servos.assign(s.walls.size(), core::WallServo{});
+  bool servo = false;
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (const auto it = stage.wall_servos.find(s.walls[w].name); it != stage.wall_servos.end()) {
+      s.servos[w] = it->second;
+      servo = true;
+    }
+  // Without a servo, reactions are reduced only for output (series, summary).
+  s.wall_reactions_every_step = servo;
+}
+
+// What happens once as the stage begins: set wall velocities, actions on bodies, clump
+// replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
+// may have changed them since.)
+void begin_stage(RunContext& run, const io::StageConfig& stage) {
+  core::State& s = run.state;
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const auto it = stage.wall_velocities.find(s.walls[w].name);
     s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second
                                                             : run.config.walls[w].velocity;
+    if (stage.wall_servos.count(s.walls[w].name) == 0)
+      s.walls[w].radial_velocity = run.config.walls[w].radial_velocity;
   }
-  // No wall is force-controlled yet: reactions are reduced only for output (series, summary).
-  s.wall_reactions_every_step = false;
-}
-
-// What happens once as the stage begins: actions on bodies, clump replacement, a rebuild.
-void begin_stage(RunContext& run, const io::StageConfig& stage) {
-  core::State& s = run.state;
   apply_selection_actions(s, run.selections, stage);
   if (!stage.replace.template_name.empty())
     core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),
@@ -56,8 +68,10 @@ void write_series_row(RunContext& run, const core::Measures& m) {
                           m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
                           static_cast<double>(m.contacts), static_cast<double>(m.wall_contacts),
                           m.coordination, m.imbalance};
-  for (const core::Wall& w : s.walls)
+  for (const core::Wall& w : s.walls) {
     for (int c = 0; c < 3; ++c) row.push_back(w.force[c]);
+    row.push_back(w.normal_force);
+  }
   std::vector<double> sel_row = selection_row(run);
   row.insert(row.end(), sel_row.begin() + 1, sel_row.end());
   if (!run.selections.empty()) run.selection_rows.push_back(std::move(sel_row));
@@ -86,7 +100,7 @@ std::vector<std::string> series_columns(const core::State& s,
                              "mean_contact_force", "max_contact_force", "contacts",
                              "wall_contacts", "coordination", "imbalance"};
   for (const core::Wall& w : s.walls)
-    for (const char* axis : {"_fx", "_fy", "_fz"}) c.push_back(w.name + axis);
+    for (const char* axis : {"_fx", "_fy", "_fz", "_fn"}) c.push_back(w.name + axis);
   for (const Selection& sel : selections)
     for (const char* col : {"_fx", "_fy", "_fz", "_x", "_y", "_z"}) c.push_back(sel.name + col);
   return c;

@@ -91,7 +91,8 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
   json walls = json::array();
   for (const core::Wall& w : s.walls)
     walls.push_back({{"name", w.name}, {"force", vec(w.force)}, {"torque", vec(w.torque)},
-                     {"origin", vec(w.origin)}});
+                     {"normal_force", w.normal_force}, {"origin", vec(w.origin)},
+                     {"radius", w.radius}});
   j["walls"] = walls;
   json table = json::object();
   for (int k = 0; k < static_cast<int>(core::Stage::kCount); ++k) {

@@ -215,7 +215,8 @@ void gather_forces(State& s) {
 void reduce_wall_reactions(State& s, Collectives& collectives) {
   const std::size_t nw = s.walls.size();
   if (nw == 0) return;
-  std::vector<ExactSum> sums(nw * 7);
+  constexpr int kSums = 8;  // force 3, torque 3, stiffness, normal force
+  std::vector<ExactSum> sums(nw * kSums);
   const WallContactList& wl = s.wall_contacts;
   const PebbleStore& pb = s.pebbles;
   for (std::size_t e = 0; e < wl.size(); ++e) {
@@ -225,20 +226,24 @@ void reduce_wall_reactions(State& s, Collectives& collectives) {
       const Vec3 force = -wl.slot_force[e * kMaxWallTouches + k];  // reaction on the wall
       const Vec3 torque = (wl.slot_point[e * kMaxWallTouches + k] - wall.origin).cross(force);
       for (int c = 0; c < 3; ++c) {
-        sums[w * 7 + c].add(force[c]);
-        sums[w * 7 + 3 + c].add(torque[c]);
+        sums[w * kSums + c].add(force[c]);
+        sums[w * kSums + 3 + c].add(torque[c]);
       }
       const ContactLaw& law = s.laws.get(pb.material[wl.pebble[e]], wall.material);
-      sums[w * 7 + 6].add(linear_kn_wall(law.emod, pb.r[wl.pebble[e]]));
+      sums[w * kSums + 6].add(linear_kn_wall(law.emod, pb.r[wl.pebble[e]]));
+      // Pressing on the wall: the force on the pebble along the normal (wall -> pebble).
+      sums[w * kSums + 7].add(wl.slot_force[e * kMaxWallTouches + k].dot(
+          wl.touch[e * kMaxWallTouches + k].normal));
     }
   }
   collectives.sum_exact(sums);
   for (std::size_t w = 0; w < nw; ++w) {
     for (int c = 0; c < 3; ++c) {
-      s.walls[w].force[c] = sums[w * 7 + c].value();
-      s.walls[w].torque[c] = sums[w * 7 + 3 + c].value();
+      s.walls[w].force[c] = sums[w * kSums + c].value();
+      s.walls[w].torque[c] = sums[w * kSums + 3 + c].value();
     }
-    s.walls[w].contact_stiffness = sums[w * 7 + 6].value();
+    s.walls[w].contact_stiffness = sums[w * kSums + 6].value();
+    s.walls[w].normal_force = sums[w * kSums + 7].value();
   }
 }
 

@@ -13,6 +13,7 @@
 #include "core/material.hpp"
 #include "core/pair_list.hpp"
 #include "core/pebble_store.hpp"
+#include "core/servo.hpp"
 #include "core/wall_contact_list.hpp"
 #include "core/walls.hpp"
 
@@ -32,6 +33,8 @@ struct State {
   std::vector<PairOverride> pair_overrides;
   ContactLawTable laws;
   std::vector<Wall> walls;
+  std::vector<WallServo> servos;     // per wall (empty or inactive: not servo-controlled)
+  std::vector<double> servo_stress;  // per wall: the stress its servo measured this step (Pa)
   PairList pairs;
   std::vector<BondModel> bond_models;
   BondList bonds;                       // parallel bonds held by this rank (and their histories)

@@ -44,6 +44,7 @@ struct Wall {
   Vec3 force = Vec3::Zero();   // reaction on the wall (global, exact sum)
   Vec3 torque = Vec3::Zero();  // about origin
   double contact_stiffness = 0.0;  // sum of kn over its contacts (global), for servo control
+  double normal_force = 0.0;  // sum of the normal contact forces pressing on it (N, global)
 
   // Velocity of the wall surface at a point of it.
   Vec3 surface_velocity(const Vec3& p) const;

@@ -14,6 +14,7 @@
 #include "core/material.hpp"
 #include "core/parallel_bond.hpp"
 #include "core/packing.hpp"
+#include "core/servo.hpp"
 #include "core/types.hpp"
 
 namespace dem::io {
@@ -136,6 +137,7 @@ struct StageConfig {
   std::optional<core::Vec3> gravity;
   std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
   std::map<std::string, core::Vec3> wall_velocities;
+  std::map<std::string, core::WallServo> wall_servos;  // wall indices resolved
   std::map<std::string, SelectionAction> selection_actions;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
   ClumpReplacement replace;  // at the start of the stage, every sphere becomes a clump

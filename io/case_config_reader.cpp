@@ -511,6 +511,57 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
   if (c.bodies.empty()) throw InputError(str(c.file, ": no [[bodies]] defined"));
 }
 
+int wall_index(const CaseConfig& c, const std::string& name) {
+  for (std::size_t w = 0; w < c.walls.size(); ++w)
+    if (c.walls[w].name == name) return static_cast<int>(w);
+  return -1;
+}
+
+// [stages.walls.NAME.servo] (MODELS.md d.1): target stress, gain, speed cap and loaded area.
+core::WallServo read_servo(const TomlTable& t, const CaseConfig& c, const std::string& wall) {
+  const WallConfig& w = c.walls[wall_index(c, wall)];
+  core::WallServo s;
+  s.active = true;
+  s.target_stress = 1e3 * t.number("stress_kPa");
+  t.require(s.target_stress > 0.0, "stress_kPa", "must be > 0 (compression)");
+  if (w.type != "plane" && w.type != "cylinder")
+    t.fail("stress_kPa", "a servo drives a plane or a cylinder wall, not a " + w.type);
+  s.gain_factor = t.number("gain", 0.5);
+  t.require(s.gain_factor > 0.0 && s.gain_factor <= 1.0, "gain", "must be in (0, 1] (alpha)");
+  s.max_velocity = t.number("max_velocity");
+  t.require(s.max_velocity > 0.0, "max_velocity", "must be > 0 (m/s)");
+  int sources = 0;
+  if (t.has("area")) {
+    s.area = t.number("area");
+    t.require(s.area > 0.0, "area", "must be > 0 (m^2)");
+    ++sources;
+  }
+  if (t.has("area_of_cylinder")) {
+    const std::string other = t.string("area_of_cylinder");
+    s.area_of_cylinder = wall_index(c, other);
+    t.require(w.type == "plane" && s.area_of_cylinder >= 0 &&
+                  c.walls[s.area_of_cylinder].type == "cylinder",
+              "area_of_cylinder", "must name a cylinder wall, for a plane servo (A = pi R^2)");
+    ++sources;
+  }
+  if (t.has("height_between")) {
+    const auto names = t.strings("height_between");
+    const bool two = names.size() == 2;
+    s.height_lo = two ? wall_index(c, names[0]) : -1;
+    s.height_hi = two ? wall_index(c, names[1]) : -1;
+    t.require(w.type == "cylinder" && s.height_lo >= 0 && s.height_hi >= 0 &&
+                  c.walls[s.height_lo].type == "plane" && c.walls[s.height_hi].type == "plane",
+              "height_between",
+              "must name two plane walls, for a cylinder servo (A = 2 pi R H)");
+    ++sources;
+  }
+  if (sources != 1)
+    t.fail("stress_kPa", "give the loaded area once: area (m^2), area_of_cylinder (a plane) or "
+                         "height_between (a cylinder)");
+  t.finish();
+  return s;
+}
+
 void read_stages(const TomlTable& top, CaseConfig& c) {
   for (const TomlTable& t : top.array_of_tables("stages")) {
     StageConfig s;
@@ -572,8 +623,14 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       for (const std::string& name : walls->keys()) {
         if (!has_named(c.walls, name)) walls->fail(name, "names no [[walls]] entry");
         const auto props = walls->table(name);
-        if (!props) walls->fail(name, "expected a table { velocity = [vx, vy, vz] }");
-        s.wall_velocities[name] = props->vec3("velocity");
+        if (!props)
+          walls->fail(name, "expected a table { velocity = [vx, vy, vz] } or { servo = {...} }");
+        if (auto servo = props->table("servo")) {
+          if (props->has("velocity")) props->fail("velocity", "a servo-controlled wall has no set velocity");
+          s.wall_servos[name] = read_servo(*servo, c, name);
+        } else {
+          s.wall_velocities[name] = props->vec3("velocity");
+        }
         props->finish();
       }
     }

@@ -35,7 +35,8 @@
 //   /templates   attr names (one per line); pebble_first (T+1, int64), pebble_pos (Q×3),
 //                pebble_radius (Q), volume (T), inertia (T×3), bounding_radius (T)
 //   /walls       attr names (one per line); origin, velocity, origin_at_rebuild, force, torque
-//                (L×3), radius, radial_velocity, radius_at_rebuild, contact_stiffness (L)
+//                (L×3), radius, radial_velocity, radius_at_rebuild, contact_stiffness,
+//                normal_force (L)
 //   /case        attrs stage, stage_name, stage_steps, stage_time, stage_wall_seconds,
 //                wall_seconds, jobs, completed_names, completed_end_reasons, selection_names,
 //                snapshot_files (one per line); datasets completed_steps (S, int64),

@@ -269,6 +269,7 @@ void read_walls(const CheckpointFile& f, std::vector<core::Wall>& walls) {
   const auto radial = f.doubles("walls/radial_velocity", 1, n);
   const auto radius_rb = f.doubles("walls/radius_at_rebuild", 1, n);
   const auto stiffness = f.doubles("walls/contact_stiffness", 1, n);
+  const auto normal_force = f.doubles("walls/normal_force", 1, n);
   auto v3 = [](const std::vector<double>& v, std::int64_t k) {
     return Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
   };
@@ -279,6 +280,7 @@ void read_walls(const CheckpointFile& f, std::vector<core::Wall>& walls) {
     w.force = v3(force, k), w.torque = v3(torque, k);
     w.radius = radius[k], w.radial_velocity = radial[k], w.radius_at_rebuild = radius_rb[k];
     w.contact_stiffness = stiffness[k];
+    w.normal_force = normal_force[k];
   }
 }
 

@@ -295,7 +295,8 @@ void write_walls(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const core::St
   Handle g(H5Gcreate2(file, "walls", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
            "H5Gcreate2 walls");
   std::vector<std::string> names;
-  std::vector<double> origin, velocity, origin_rb, force, torque, radius, radial, radius_rb, stiff;
+  std::vector<double> origin, velocity, origin_rb, force, torque, radius, radial, radius_rb, stiff,
+      normal_force;
   auto add3 = [](std::vector<double>& v, const core::Vec3& x) {
     for (int c = 0; c < 3; ++c) v.push_back(x[c]);
   };
@@ -310,6 +311,7 @@ void write_walls(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const core::St
     radial.push_back(w.radial_velocity);
     radius_rb.push_back(w.radius_at_rebuild);
     stiff.push_back(w.contact_stiffness);
+    normal_force.push_back(w.normal_force);
   }
   h5::write_string_attribute(g.get(), "names", joined_lines(names));
   write_replicated(comm, rank, g.get(), xfer, "origin", Type::kFloat64, 3, origin);
@@ -321,6 +323,7 @@ void write_walls(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const core::St
   write_replicated(comm, rank, g.get(), xfer, "radial_velocity", Type::kFloat64, 1, radial);
   write_replicated(comm, rank, g.get(), xfer, "radius_at_rebuild", Type::kFloat64, 1, radius_rb);
   write_replicated(comm, rank, g.get(), xfer, "contact_stiffness", Type::kFloat64, 1, stiff);
+  write_replicated(comm, rank, g.get(), xfer, "normal_force", Type::kFloat64, 1, normal_force);
   g.close("H5Gclose walls");
 }
 

@@ -60,3 +60,11 @@ for np in 1 3; do mpirun --oversubscribe -np $np $<TARGET_FILE:dem> run ${CMAKE_
 $w/np1/checkpoints/checkpoint_000000002500.h5 $w/np3/checkpoints/checkpoint_000000002500.h5")
 set_tests_properties(equivalence_checkpoint_file_np1_vs_np3 PROPERTIES
                      TIMEOUT 300 LABELS equivalence PROCESSORS 3 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# Servo walls on 1 and 2 ranks, and restarted while the servos drive the plate and the cylinder
+# (their state is the walls' velocities in the checkpoint): the same bits.
+add_test(NAME equivalence_servo_walls_np1_np2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
+                 ${PROJECT_SOURCE_DIR}/tests/verification/servo_confine.toml 1 2 2>1@40000)
+set_tests_properties(equivalence_servo_walls_np1_np2 PROPERTIES
+                     TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")

@@ -70,6 +70,10 @@ unknown_bond_model        | 2 | run @C@/unknown_bond_model.toml --out @OUT@     
 empty_selection           | 2 | run @C@/empty_selection.toml --out @OUT@           | empty_selection.toml:34:1: selections[0] ;; selection 'left' holds no body
 bond_kratio_negative      | 2 | check @C@/bond_kratio_negative.toml                | bond_kratio_negative.toml:21:10: ;; key 'bond_models[0].kratio' = -10000.0 ;; must be > 0
 bond_unknown_body         | 2 | run @C@/bond_unknown_body.toml --out @OUT@         | bond_unknown_body.toml:48:1: bonds[0] ;; names body 42; bodies are 1..8
+servo_two_areas           | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.top.servo.area=0.01 | servo_confine.toml ;; stages[1].walls.top.servo ;; give the loaded area once
+servo_negative_stress     | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.side.servo.stress_kPa=-5 | key 'stages[1].walls.side.servo.stress_kPa' = -5 ;; must be > 0 (compression)
+servo_with_velocity       | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.top.velocity=[0,0,-1] | stages[1].walls.top.velocity ;; a servo-controlled wall has no set velocity
+servo_no_speed            | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.top.servo.max_velocity=0 | key 'stages[1].walls.top.servo.max_velocity' = 0 ;; must be > 0 (m/s)
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps

@@ -54,3 +54,9 @@ if(PVPYTHON)
     message(STATUS "xvfb-run not found: the snapshot rendering test is skipped")
   endif()
 endif()
+
+# Servo walls (MODELS.md d.1): a plate and a cylinder hold 20 kPa each within 1%, without swings.
+add_test(NAME verification_servo_walls_np2
+         COMMAND bash -c "mpirun --oversubscribe -np 2 $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/servo_confine.toml --out servo_confine --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_servo.py servo_confine")
+set_tests_properties(verification_servo_walls_np2 PROPERTIES TIMEOUT 600 LABELS verification
+                     PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
