@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include <CLI/CLI.hpp>
 
@@ -68,6 +69,11 @@ int main(int argc, char** argv) {
   // more than writing it, on virtual machines several times more).
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // Open MPI's default MPI-IO (OMPIO) opens every file with a named POSIX semaphore (sharedfp
+  // "sm") that a rank killed inside the open leaves locked: the next run writing a file of that
+  // name (a checkpoint after a crash) would hang. ROMIO has no such state. A user's own choice
+  // (OMPI_MCA_io set) is kept; other MPI libraries ignore the variable.
+  setenv("OMPI_MCA_io", "romio321", 0);
   MPI_Init(&argc, &argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

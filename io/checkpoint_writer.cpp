@@ -431,12 +431,17 @@ LocalRecords collect(const core::State& s) {
     put(r.x, s.pebble_x_rebuild[i]);
     l.pebbles.push_back(r);
   }
-  // A pair spanning two ranks is held on both: the owner of its side-1 body writes it.
-  const std::vector<core::KeyedHistory> histories = core::save_histories(s.pairs, pb);
-  l.contacts.reserve(histories.size());
-  for (const core::KeyedHistory& h : histories)
-    if (std::binary_search(owned.begin(), owned.end(), h.key1 >> 16))
-      l.contacts.push_back(to_record(h));
+  // Touching pairs in key order (as core::save_histories, without its copy). A pair spanning
+  // two ranks is held on both: the owner of its side-1 body writes it.
+  const core::PairList& pl = s.pairs;
+  l.contacts.reserve(static_cast<std::size_t>(std::count(pl.touching.begin(), pl.touching.end(), 1)));
+  for (const int i : pl.key_order) {
+    if (!std::binary_search(owned.begin(), owned.end(), pb.key[i] >> 16)) continue;
+    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
+      if (pl.touching[p])
+        l.contacts.push_back(to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]],
+                                                          pl.history[p]}));
+  }
   for (const core::KeyedWallHistory& h : core::save_wall_histories(s.wall_contacts, pb))
     l.wall_contacts.push_back(to_record(h));
   for (const core::Bond& b : s.bonds.bonds)  // likewise for a bond
