@@ -418,8 +418,9 @@ LocalRecords collect(const core::State& s) {
   LocalRecords l;
   const core::BodyStore& bd = s.bodies;
   const core::PebbleStore& pb = s.pebbles;
-  std::vector<core::Gid> owned(bd.gid.begin(), bd.gid.begin() + bd.n_owned);
-  std::sort(owned.begin(), owned.end());
+  const auto owned = [&](int pebble) {
+    return static_cast<std::size_t>(pb.body[pebble]) < bd.n_owned;
+  };
   l.bodies.reserve(bd.n_owned);
   l.pebbles.reserve(pb.n_owned);
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
@@ -436,7 +437,7 @@ LocalRecords collect(const core::State& s) {
   const core::PairList& pl = s.pairs;
   l.contacts.reserve(static_cast<std::size_t>(std::count(pl.touching.begin(), pl.touching.end(), 1)));
   for (const int i : pl.key_order) {
-    if (!std::binary_search(owned.begin(), owned.end(), pb.key[i] >> 16)) continue;
+    if (!owned(i)) continue;
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
       if (pl.touching[p])
         l.contacts.push_back(to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]],
@@ -444,9 +445,9 @@ LocalRecords collect(const core::State& s) {
   }
   for (const core::KeyedWallHistory& h : core::save_wall_histories(s.wall_contacts, pb))
     l.wall_contacts.push_back(to_record(h));
-  for (const core::Bond& b : s.bonds.bonds)  // likewise for a bond
-    if (std::binary_search(owned.begin(), owned.end(), b.key1 >> 16))
-      l.bonds.push_back(to_record(b));
+  const core::BondList& bl = s.bonds;
+  for (std::size_t k = 0; k < bl.size(); ++k)  // likewise for a bond
+    if (owned(bl.pebble1[k])) l.bonds.push_back(to_record(bl.bonds[k]));
   for (const core::BondBreak& b : s.bond_breaks) l.breaks.push_back(to_record(b));
   return l;
 }
