@@ -435,7 +435,8 @@ LocalRecords collect(const core::State& s) {
   // Touching pairs in key order (as core::save_histories, without its copy). A pair spanning
   // two ranks is held on both: the owner of its side-1 body writes it.
   const core::PairList& pl = s.pairs;
-  l.contacts.reserve(static_cast<std::size_t>(std::count(pl.touching.begin(), pl.touching.end(), 1)));
+  l.contacts.reserve(
+      static_cast<std::size_t>(std::count(pl.touching.begin(), pl.touching.end(), 1)));
   for (const int i : pl.key_order) {
     if (!owned(i)) continue;
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
