@@ -44,7 +44,8 @@ if(PVPYTHON)
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
     add_test(NAME verification_snapshot_render_np2
-             COMMAND bash -c "rm -f snapshot_scene.png && ${XVFB_RUN} -a -n $((100 + RANDOM % 800)) ${PVPYTHON} ${PROJECT_SOURCE_DIR}/docs/tools/render_snapshot.py snapshot_scene snapshot_scene.png --bonds --cut y --size 800 600 && ${PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_png_not_blank.py snapshot_scene.png --size 800 600")
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_render.sh ${XVFB_RUN} ${PVPYTHON}
+                     ${PROJECT_SOURCE_DIR} snapshot_scene snapshot_scene.png)
     # A random first display number: `xvfb-run -a` started at the same moment elsewhere on the
     # machine picks the same free display and one of the two loses the X server.
     set_tests_properties(verification_snapshot_render_np2 PROPERTIES TIMEOUT 300
