@@ -67,26 +67,46 @@ std::vector<R> sorted(std::vector<R> records, Less less) {
 }
 
 // Sends each record to the rank that writes its range of global ids (rank r: gids in
-// [r (g+1) / P, (r+1) (g+1) / P) for the largest gid g), then sorts them there by `less`.
-// Records that stay on this rank do not go through MPI.
+// [r (g+1) / P, (r+1) (g+1) / P) for the largest gid g), then sorts them there by `less`. One
+// send array in destination order and the result array are all the memory it takes (fresh
+// pages cost more than the copies); records travel as a contiguous MPI type of their size.
 template <typename R, typename GidOf, typename Less>
 std::vector<R> route_to_writer(MPI_Comm comm, std::vector<R> records, std::int64_t gid_max,
                                GidOf gid_of, Less less) {
-  int size = 1, rank = 0;
+  int size = 1;
   h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
-  h5::mpi_ok(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   if (size == 1) return sorted(std::move(records), less);
-  std::vector<std::vector<R>> out(size);
-  std::vector<R> mine;
   const auto span = static_cast<__int128>(gid_max) + 1;
-  for (const R& r : records) {
-    const int dest = static_cast<int>(static_cast<__int128>(gid_of(r)) * size / span);
-    (dest == rank ? mine : out[dest]).push_back(r);
+  std::vector<int> dest(records.size());
+  std::vector<int> send_count(size, 0), recv_count(size, 0), send_at(size, 0), recv_at(size, 0);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    dest[i] = static_cast<int>(static_cast<__int128>(gid_of(records[i])) * size / span);
+    ++send_count[dest[i]];
   }
+  h5::mpi_ok(MPI_Alltoall(send_count.data(), 1, MPI_INT, recv_count.data(), 1, MPI_INT, comm),
+             "MPI_Alltoall (checkpoint record counts)");
+  std::int64_t received = 0;
+  for (int r = 0; r < size; ++r) {
+    if (r > 0) send_at[r] = send_at[r - 1] + send_count[r - 1];
+    recv_at[r] = static_cast<int>(received);
+    received += recv_count[r];
+  }
+  DEM_CHECK(received <= INT32_MAX, "checkpoint: more than 2^31 records for one rank");
+  std::vector<R> send(records.size());
+  std::vector<int> next = send_at;
+  for (std::size_t i = 0; i < records.size(); ++i) send[next[dest[i]]++] = records[i];
   records = {};
-  std::int64_t bytes = 0, messages = 0;
-  const std::vector<R> in = par::exchange(comm, MPI_COMM_NULL, {}, out, nullptr, &bytes, &messages);
-  mine.insert(mine.end(), in.begin(), in.end());
+  dest = {};
+  MPI_Datatype type = MPI_DATATYPE_NULL;
+  h5::mpi_ok(MPI_Type_contiguous(static_cast<int>(sizeof(R)), MPI_BYTE, &type),
+             "MPI_Type_contiguous");
+  h5::mpi_ok(MPI_Type_commit(&type), "MPI_Type_commit");
+  std::vector<R> mine(static_cast<std::size_t>(received));
+  const int rc = MPI_Alltoallv(send.data(), send_count.data(), send_at.data(), type, mine.data(),
+                               recv_count.data(), recv_at.data(), type, comm);
+  MPI_Type_free(&type);
+  h5::mpi_ok(rc, "MPI_Alltoallv (checkpoint records)");
+  send = {};
   return sorted(std::move(mine), less);
 }
 
