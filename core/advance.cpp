@@ -252,7 +252,7 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
   if (s.wall_reactions_every_step) {
     ScopedStage t(timers, Stage::kWallReduce);
     reduce_wall_reactions(s, collectives);
-    apply_servos(s.walls, s.servos, s.dt, s.servo_stress);  // before the walls move
+    apply_servos(s.walls, s.servos, s.dt);  // before the walls move
   }
   {
     ScopedStage t(timers, Stage::kFaultCheck);

@@ -18,19 +18,17 @@ double servo_area(const std::vector<Wall>& walls, const std::vector<WallServo>& 
   return 2.0 * std::numbers::pi * c.radius * h;
 }
 
-void apply_servos(std::vector<Wall>& walls, const std::vector<WallServo>& servos, double dt,
-                  std::vector<double>& stress) {
-  stress.assign(walls.size(), 0.0);
+void apply_servos(std::vector<Wall>& walls, const std::vector<WallServo>& servos, double dt) {
   for (std::size_t w = 0; w < walls.size() && w < servos.size(); ++w) {
     const WallServo& s = servos[w];
     if (!s.active) continue;
     Wall& wall = walls[w];
     const double area = servo_area(walls, servos, static_cast<int>(w));
-    stress[w] = wall.normal_force / area;
+    const double stress = wall.normal_force / area;
     double u = -s.max_velocity;  // no contact yet: approach
     if (wall.contact_stiffness > 0.0) {
       const double gain = s.gain_factor * area / (wall.contact_stiffness * dt);
-      u = std::clamp(gain * (stress[w] - s.target_stress), -s.max_velocity, s.max_velocity);
+      u = std::clamp(gain * (stress - s.target_stress), -s.max_velocity, s.max_velocity);
     }
     if (wall.kind == WallKind::kCylinder) {
       wall.radial_velocity = wall.inside ? u : -u;

@@ -27,8 +27,7 @@ struct WallServo {
 // The loaded area of wall w under its servo (m^2).
 double servo_area(const std::vector<Wall>& walls, const std::vector<WallServo>& servos, int w);
 // Sets the velocity (plane) or radial velocity (cylinder) of every wall whose servo is active,
-// from this step's reduced reactions; records the measured stress in stress[w].
-void apply_servos(std::vector<Wall>& walls, const std::vector<WallServo>& servos, double dt,
-                  std::vector<double>& stress);
+// from this step's reduced reactions (the stress it acts on is normal_force / servo_area).
+void apply_servos(std::vector<Wall>& walls, const std::vector<WallServo>& servos, double dt);
 
 }  // namespace dem::core

@@ -33,8 +33,7 @@ struct State {
   std::vector<PairOverride> pair_overrides;
   ContactLawTable laws;
   std::vector<Wall> walls;
-  std::vector<WallServo> servos;     // per wall (empty or inactive: not servo-controlled)
-  std::vector<double> servo_stress;  // per wall: the stress its servo measured this step (Pa)
+  std::vector<WallServo> servos;  // per wall (empty or inactive: not servo-controlled)
   PairList pairs;
   std::vector<BondModel> bond_models;
   BondList bonds;                       // parallel bonds held by this rank (and their histories)
