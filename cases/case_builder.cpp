@@ -64,7 +64,7 @@ core::Wall make_wall(const io::WallConfig& w, const std::vector<core::Material>&
 
 std::vector<core::SphereSeed> generate(const io::BodyGroupConfig& g, std::vector<Vec3>* velocities) {
   if (g.type == "lattice") {
-    core::LatticeSpec spec{g.region, g.radius, g.spacing, g.jitter, g.count, g.seed};
+    core::LatticeSpec spec{g.region, g.inside, g.radius, g.spacing, g.jitter, g.count, g.seed};
     auto out = core::lattice_packing(spec);
     if (out.empty())
       throw InputError(str(g.where, ": the lattice region holds no sphere of radius ", g.radius,
@@ -75,7 +75,7 @@ std::vector<core::SphereSeed> generate(const io::BodyGroupConfig& g, std::vector
     return out;
   }
   if (g.type == "random") {
-    core::RandomPackSpec spec{g.region, g.radius_min, g.radius_max, g.count, 0, g.seed};
+    core::RandomPackSpec spec{g.region, g.inside, g.radius_min, g.radius_max, g.count, 0, g.seed};
     auto out = core::random_packing(spec);
     if (static_cast<std::int64_t>(out.size()) < g.count)
       throw InputError(str(g.where, ": random packing placed only ", out.size(), " of count = ",

@@ -101,7 +101,7 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
     p.selection_names.push_back(sel.name);
     p.selection_gids.emplace_back(sel.gids.begin(), sel.gids.end());
   }
-  p.selection_rows = run.selection_rows;
+  p.report_rows = run.report_rows;
   if (run.snapshots) p.snapshots = run.snapshots->entries();
   p.wall_seconds = wall_seconds;
   p.jobs = run.jobs;

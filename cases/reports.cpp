@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
+
+#include "cases/report_rows.hpp"
 
 namespace dem::cases {
 
@@ -15,8 +18,11 @@ int selection_index(const std::vector<Selection>& selections, const std::string&
   throw core::InvariantError(core::str("no selection '", name, "'"));
 }
 
-// Column of value c (0..2 force, 3..5 mean centre) of selection k in a row.
-double at(const std::vector<double>& row, int k, int c) { return row[1 + 6 * k + c]; }
+int wall_index(const core::State& s, const std::string& name) {
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (s.walls[w].name == name) return static_cast<int>(w);
+  throw core::InvariantError(core::str("no wall '", name, "'"));
+}
 
 // Force where the curve first reaches strain e (linear interpolation); NaN if it never does.
 double force_at(const std::vector<double>& strain, const std::vector<double>& force, double e) {
@@ -28,70 +34,217 @@ double force_at(const std::vector<double>& strain, const std::vector<double>& fo
   return std::nan("");
 }
 
+// Least-squares slope of y on x over [first, last); NaN for fewer than 2 distinct points.
+double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
+             std::size_t last) {
+  const double n = static_cast<double>(last - first);
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = first; i < last; ++i) mx += x[i], my += y[i];
+  mx /= n, my /= n;
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = first; i < last; ++i)
+    sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  return last - first >= 2 && sxx > 0.0 ? sxy / sxx : std::nan("");
+}
+
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-}  // namespace
-
-json make_report(const io::CaseConfig& c, const std::vector<Selection>& selections,
-                 const std::vector<std::vector<double>>& rows) {
-  const io::ReportConfig& r = c.report;
+json tensile_report(const io::ReportConfig& r, const ReportRowLayout& L,
+                    const std::vector<Selection>& selections,
+                    const std::vector<std::vector<double>>& rows) {
+  const int lo = selection_index(selections, r.clamp_lo), hi = selection_index(selections, r.clamp_hi);
+  auto centre = [&](const std::vector<double>& row, int k) {
+    return row[L.selection(k, ReportRowLayout::kCentre + r.axis)];
+  };
+  auto force = [&](const std::vector<double>& row, int k) {
+    return row[L.selection(k, ReportRowLayout::kForce + r.axis)];
+  };
+  const double gauge = centre(rows[0], hi) - centre(rows[0], lo);
+  std::vector<double> strain, tension;
+  for (const auto& row : rows) {
+    strain.push_back((centre(row, hi) - centre(row, lo) - gauge) / gauge);
+    // The specimen pulls the low clamp towards +axis and the high one towards -axis.
+    tension.push_back(0.5 * (force(row, lo) - force(row, hi)) / r.width * 1e-3);  // kN/m
+  }
+  double peak = 0.0, peak_strain = 0.0;
+  for (std::size_t i = 0; i < tension.size(); ++i)
+    if (tension[i] > peak) peak = tension[i], peak_strain = strain[i];
+  const double f2 = force_at(strain, tension, 0.02), f5 = force_at(strain, tension, 0.05);
   json j;
-  j["kind"] = r.kind;
-  if (rows.empty()) return j;
-  if (r.kind == "tensile") {
-    const int lo = selection_index(selections, r.clamp_lo), hi = selection_index(selections, r.clamp_hi);
-    const double gauge = at(rows[0], hi, 3 + r.axis) - at(rows[0], lo, 3 + r.axis);
-    std::vector<double> strain, force;
-    for (const auto& row : rows) {
-      strain.push_back((at(row, hi, 3 + r.axis) - at(row, lo, 3 + r.axis) - gauge) / gauge);
-      // The specimen pulls the low clamp towards +axis and the high one towards -axis.
-      const double tension = 0.5 * (at(row, lo, r.axis) - at(row, hi, r.axis));
-      force.push_back(tension / r.width * 1e-3);  // kN/m
-    }
-    double peak = 0.0, peak_strain = 0.0;
-    for (std::size_t i = 0; i < force.size(); ++i)
-      if (force[i] > peak) peak = force[i], peak_strain = strain[i];
-    const double f2 = force_at(strain, force, 0.02), f5 = force_at(strain, force, 0.05);
-    j["direction"] = r.direction;
-    j["gauge_length_mm"] = gauge * 1e3;
-    j["width_mm"] = r.width * 1e3;
-    j["strength_kN_per_m"] = peak;
-    j["strain_at_strength"] = peak_strain;
-    j["force_at_2pct_kN_per_m"] = number_or_null(f2);
-    j["force_at_5pct_kN_per_m"] = number_or_null(f5);
-    j["secant_stiffness_2pct_kN_per_m"] = number_or_null(f2 / 0.02);
-    j["secant_stiffness_5pct_kN_per_m"] = number_or_null(f5 / 0.05);
-    j["max_strain"] = strain.back();
-    j["curve_strain"] = strain;
-    j["curve_force_kN_per_m"] = force;
-  } else if (r.kind == "cantilever") {
-    const int tip = selection_index(selections, r.tip);
-    j["tip_deflection_mm"] = (at(rows.front(), tip, 5) - at(rows.back(), tip, 5)) * 1e3;
-    j["tip_fall_curve_time"] = json::array();
-    j["tip_fall_curve_mm"] = json::array();
-    for (const auto& row : rows) {
-      j["tip_fall_curve_time"].push_back(row[0]);
-      j["tip_fall_curve_mm"].push_back((at(rows.front(), tip, 5) - at(row, tip, 5)) * 1e3);
-    }
+  j["direction"] = r.direction;
+  j["gauge_length_mm"] = gauge * 1e3;
+  j["width_mm"] = r.width * 1e3;
+  j["strength_kN_per_m"] = peak;
+  j["strain_at_strength"] = peak_strain;
+  j["force_at_2pct_kN_per_m"] = number_or_null(f2);
+  j["force_at_5pct_kN_per_m"] = number_or_null(f5);
+  j["secant_stiffness_2pct_kN_per_m"] = number_or_null(f2 / 0.02);
+  j["secant_stiffness_5pct_kN_per_m"] = number_or_null(f5 / 0.05);
+  j["max_strain"] = strain.back();
+  j["curve_strain"] = strain;
+  j["curve_force_kN_per_m"] = tension;
+  return j;
+}
+
+json cantilever_report(const io::ReportConfig& r, const ReportRowLayout& L,
+                       const std::vector<Selection>& selections,
+                       const std::vector<std::vector<double>>& rows) {
+  const int tip = selection_index(selections, r.tip);
+  const int z = L.selection(tip, ReportRowLayout::kCentre + 2);
+  json j;
+  j["tip_deflection_mm"] = (rows.front()[z] - rows.back()[z]) * 1e3;
+  j["tip_fall_curve_time"] = json::array();
+  j["tip_fall_curve_mm"] = json::array();
+  for (const auto& row : rows) {
+    j["tip_fall_curve_time"].push_back(row[ReportRowLayout::kTime]);
+    j["tip_fall_curve_mm"].push_back((rows.front()[z] - row[z]) * 1e3);
   }
   return j;
 }
 
-void write_report_curve(const std::filesystem::path& out, const json& report) {
-  if (report.value("kind", "") != "tensile" || !report.contains("curve_strain")) return;
+// Triaxial test (paper section 2.1, Fig 4): stresses on the platens and the confining cylinder,
+// strains from the platen distance H and the cylinder radius R relative to the start of loading
+// (the last row before the load stage), compression positive:
+//   sigma_a = (Fn_top + Fn_bottom) / 2 / (pi R^2),  sigma_r = Fn_cyl / (2 pi R H),  q = sigma_a - sigma_r
+//   eps_a = (H0 - H) / H0,  eps_r = (R0 - R) / R0,  eps_v = 1 - (R^2 H) / (R0^2 H0)
+// The elastic modulus is the least-squares slope dq/d eps_a of the unloading branch (the load
+// stage's last row and the unload stage's rows), Poisson's ratio -d eps_r / d eps_a there.
+json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const core::State& s,
+                     const std::vector<std::vector<double>>& rows) {
+  const int top = wall_index(s, r.top), bottom = wall_index(s, r.bottom);
+  const int cyl = wall_index(s, r.cylinder);
+  const core::Vec3 axis = s.walls[cyl].normal;
+  auto origin = [&](const std::vector<double>& row, int w) {
+    return core::Vec3(row[L.wall(w, ReportRowLayout::kOrigin)],
+                      row[L.wall(w, ReportRowLayout::kOrigin + 1)],
+                      row[L.wall(w, ReportRowLayout::kOrigin + 2)]);
+  };
+  // The reference: the last row before loading (a stage's end always has a row).
+  std::size_t first = rows.size();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i][ReportRowLayout::kStage] >= r.load_stage) {
+      first = i == 0 ? 0 : i - 1;
+      break;
+    }
+  json j;
+  j["load_stage"] = r.load_stage;  // stage indices, as curve_stage
+  j["unload_stage"] = r.unload_stage;
+  j["reload_stage"] = r.reload_stage >= 0 ? json(r.reload_stage) : json(nullptr);
+  if (first == rows.size()) return j;  // loading never began
+  std::vector<double> ea, er, ev, sa, sr, q, porosity, time;
+  std::vector<int> stage;
+  double h0 = 0.0, r0 = 0.0;
+  for (std::size_t i = first; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const double h = std::abs((origin(row, top) - origin(row, bottom)).dot(axis));
+    const double radius = row[L.wall(cyl, ReportRowLayout::kRadius)];
+    if (i == first) h0 = h, r0 = radius;
+    const double area = std::numbers::pi * radius * radius;
+    sa.push_back(0.5 * (row[L.wall(top, ReportRowLayout::kNormalForce)] +
+                        row[L.wall(bottom, ReportRowLayout::kNormalForce)]) / area);
+    sr.push_back(row[L.wall(cyl, ReportRowLayout::kNormalForce)] /
+                 (2.0 * std::numbers::pi * radius * h));
+    q.push_back(sa.back() - sr.back());
+    ea.push_back((h0 - h) / h0);
+    er.push_back((r0 - radius) / r0);
+    ev.push_back(1.0 - (radius * radius * h) / (r0 * r0 * h0));
+    porosity.push_back(1.0 - row[ReportRowLayout::kSolidVolume] / (area * h));
+    time.push_back(row[ReportRowLayout::kTime]);
+    // The reference row belongs to loading: strain 0 there.
+    stage.push_back(i == first ? r.load_stage : static_cast<int>(row[ReportRowLayout::kStage]));
+  }
+  // Rows of a stage, and the branch that starts at the previous stage's last row.
+  auto branch = [&](int st, std::size_t& b, std::size_t& e) {
+    b = e = 0;
+    for (std::size_t i = 0; i < stage.size(); ++i)
+      if (stage[i] == st) {
+        if (e == 0) b = i == 0 ? 0 : i - 1;
+        e = i + 1;
+      }
+    return e > b + 1;
+  };
+  std::size_t lb, le, ub, ue, rb, re;
+  const bool loaded = branch(r.load_stage, lb, le);
+  const bool unloaded = branch(r.unload_stage, ub, ue);
+  const bool reloaded = r.reload_stage >= 0 && branch(r.reload_stage, rb, re);
+  const double e_unload = unloaded ? slope(ea, q, ub, ue) : std::nan("");
+  double peak_q = 0.0, max_ea = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) peak_q = std::max(peak_q, q[i]), max_ea = std::max(max_ea, ea[i]);
+  double mean_sr = 0.0;
+  const std::size_t n_conf = unloaded ? ue : le;
+  for (std::size_t i = 0; i < n_conf; ++i) mean_sr += sr[i] / static_cast<double>(n_conf);
+  j["elastic_modulus_MPa"] = number_or_null(e_unload * 1e-6);
+  j["confining_stress_kPa"] = mean_sr * 1e-3;
+  j["elastic_modulus_reload_MPa"] =
+      number_or_null(reloaded ? slope(ea, q, rb, re) * 1e-6 : std::nan(""));
+  j["loading_secant_modulus_MPa"] =
+      number_or_null(loaded && ea[le - 1] > 0.0 ? (q[le - 1] - q[0]) / ea[le - 1] * 1e-6 : std::nan(""));
+  j["poisson_ratio_unload"] = number_or_null(unloaded ? -slope(ea, er, ub, ue) : std::nan(""));
+  j["unload_points"] = unloaded ? ue - ub : 0;
+  j["axial_stress_at_start_kPa"] = sa[0] * 1e-3;
+  j["radial_stress_at_start_kPa"] = sr[0] * 1e-3;
+  j["peak_deviator_kPa"] = peak_q * 1e-3;
+  j["max_axial_strain"] = max_ea;
+  j["porosity_at_start"] = porosity[0];
+  j["height_at_start_mm"] = h0 * 1e3;
+  j["diameter_at_start_mm"] = 2.0 * r0 * 1e3;
+  auto to_kpa = [](std::vector<double> v) { for (double& x : v) x *= 1e-3; return v; };
+  j["curve_time"] = time;
+  j["curve_stage"] = stage;
+  j["curve_axial_strain"] = ea;
+  j["curve_radial_strain"] = er;
+  j["curve_volumetric_strain"] = ev;
+  j["curve_axial_stress_kPa"] = to_kpa(sa);
+  j["curve_radial_stress_kPa"] = to_kpa(sr);
+  j["curve_deviator_kPa"] = to_kpa(q);
+  j["curve_porosity"] = porosity;
+  return j;
+}
+
+// Writes one CSV of the named curve_* arrays (equal lengths), atomically.
+void write_curve_csv(const std::filesystem::path& out, const json& report,
+                     const std::vector<std::string>& columns) {
   const auto tmp = out / "report_curve.csv.tmp";
   {
     std::ofstream f(tmp);
     f.precision(10);
-    f << "strain,force_kN_per_m\n";
-    const auto& e = report["curve_strain"];
-    const auto& t = report["curve_force_kN_per_m"];
-    for (std::size_t i = 0; i < e.size(); ++i) f << e[i].get<double>() << "," << t[i].get<double>() << "\n";
+    for (std::size_t c = 0; c < columns.size(); ++c) f << (c ? "," : "") << columns[c];
+    f << "\n";
+    const std::size_t n = report["curve_" + columns[0]].size();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        f << (c ? "," : "") << report["curve_" + columns[c]][i].get<double>();
+      f << "\n";
+    }
     if (!f) throw core::RuntimeFault(core::str("cannot write ", tmp.string()));
   }
   std::filesystem::rename(tmp, out / "report_curve.csv");
 }
 
+}  // namespace
+
+json make_report(const io::CaseConfig& c, const std::vector<Selection>& selections,
+                 const core::State& state, const std::vector<std::vector<double>>& rows) {
+  const io::ReportConfig& r = c.report;
+  const ReportRowLayout layout = report_row_layout(state, selections);
+  json j;
+  j["kind"] = r.kind;
+  if (rows.empty()) return j;
+  if (r.kind == "tensile") j.update(tensile_report(r, layout, selections, rows));
+  else if (r.kind == "cantilever") j.update(cantilever_report(r, layout, selections, rows));
+  else if (r.kind == "triaxial") j.update(triaxial_report(r, layout, state, rows));
+  return j;
+}
+
+void write_report_curve(const std::filesystem::path& out, const json& report) {
+  const std::string kind = report.value("kind", "");
+  if (kind == "tensile" && report.contains("curve_strain"))
+    write_curve_csv(out, report, {"strain", "force_kN_per_m"});
+  else if (kind == "triaxial" && report.contains("curve_axial_strain"))
+    write_curve_csv(out, report, {"time", "stage", "axial_strain", "radial_strain",
+                                  "volumetric_strain", "axial_stress_kPa", "radial_stress_kPa",
+                                  "deviator_kPa", "porosity"});
+}
 void add_bond_summary(json& summary, const core::State& s, core::Collectives& col) {
   std::int64_t intact = 0, tension = 0, shear = 0;
   const core::BondList& bl = s.bonds;

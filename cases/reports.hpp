@@ -5,6 +5,8 @@
 //    force_at_2pct_kN_per_m, force_at_5pct_kN_per_m (interpolated on the curve; null if the test
 //    did not reach that strain), secant stiffness J2 and J5 (kN/m), gauge_length_mm, and the curve.
 //  - cantilever: tip_deflection_mm = fall of the tip selection's mean centre (initial - final z).
+//  - triaxial: stress-strain of a cylindrical specimen between two platens (paper Fig 4):
+//    elastic_modulus_MPa (slope of the unloading branch), confining_stress_kPa, and the curve.
 // Bonds: intact and broken counts and break modes (each bond counted once, by the rank owning
 // the body of its first pebble).
 #pragma once
@@ -18,9 +20,11 @@
 
 namespace dem::cases {
 
+// rows: the reports' series (cases/report_rows.hpp) of this state's selections and walls.
 nlohmann::json make_report(const io::CaseConfig& config, const std::vector<Selection>& selections,
-                           const std::vector<std::vector<double>>& rows);
-// tensile: report_curve.csv (strain, force_kN_per_m); nothing for other kinds.
+                           const core::State& state, const std::vector<std::vector<double>>& rows);
+// report_curve.csv: tensile (strain, force_kN_per_m), triaxial (time, stage, strains, stresses,
+// porosity); nothing for other kinds.
 void write_report_curve(const std::filesystem::path& out, const nlohmann::json& report);
 void add_bond_summary(nlohmann::json& summary, const core::State& state, core::Collectives& col);
 

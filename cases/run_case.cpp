@@ -10,6 +10,7 @@
 
 #include "cases/case_builder.hpp"
 #include "cases/checkpointing.hpp"
+#include "cases/report_rows.hpp"
 #include "cases/reports.hpp"
 #include "cases/stage_loop.hpp"
 #include "cases/snapshots.hpp"
@@ -99,6 +100,11 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   for (std::size_t k = 0; k < p.selections.size(); ++k)
     p.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
                                 p.progress.selection_gids[k].end());
+  const int width = report_row_layout(p.state, p.selections).width();
+  for (const auto& row : p.progress.report_rows)
+    if (static_cast<int>(row.size()) != width)
+      throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
+                           row.size(), " values, this case's have ", width));
   p.restarted = true;
 }
 
@@ -218,7 +224,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
                  p.selections, {}, &checkpoints, {}, 0.0, 1};
   if (p.restarted) {
-    run.selection_rows = p.progress.selection_rows;
+    run.report_rows = p.progress.report_rows;
     for (const io::CompletedStage& c : p.progress.completed)
       run.completed.push_back({c.name, c.steps, c.time, c.wall_seconds, c.end_reason, c.final});
     run.wall_seconds_before = p.progress.wall_seconds;
@@ -282,7 +288,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   summary["templates"] = templates_json(p.templates);
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
-    const nlohmann::json report = make_report(p.config, p.selections, run.selection_rows);
+    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows);
     summary["report"] = report;
     for (const auto& [key, value] : report.items())
       if (!value.is_array()) summary[key] = value;  // the stable top-level keys

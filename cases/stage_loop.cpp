@@ -6,6 +6,8 @@
 
 #include "cases/case_builder.hpp"
 #include "cases/checkpointing.hpp"
+#include "cases/report_rows.hpp"
+#include "cases/selections.hpp"
 #include "cases/snapshots.hpp"
 #include "core/forces.hpp"
 
@@ -22,16 +24,13 @@ void apply_stage_settings(RunContext& run, const io::StageConfig& stage) {
   s.laws.build(s.materials, s.pair_overrides);
   s.local_damping_override = stage.local_damping.value_or(-1.0);
   s.gravity = stage.gravity.value_or(run.config.gravity);
-  // Servo-controlled walls of this stage (the others: none); their reactions every step.
+  // Servo-controlled walls of this stage (the others: none); what they act on is reduced every
+  // step (core::advance), the full reactions only for output (series, summary).
   s.servos.assign(s.walls.size(), core::WallServo{});
-  bool servo = false;
   for (std::size_t w = 0; w < s.walls.size(); ++w)
-    if (const auto it = stage.wall_servos.find(s.walls[w].name); it != stage.wall_servos.end()) {
+    if (const auto it = stage.wall_servos.find(s.walls[w].name); it != stage.wall_servos.end())
       s.servos[w] = it->second;
-      servo = true;
-    }
-  // Without a servo, reactions are reduced only for output (series, summary).
-  s.wall_reactions_every_step = servo;
+  s.wall_reactions_every_step = false;
 }
 
 // What happens once as the stage begins: set wall velocities, actions on bodies, clump
@@ -53,13 +52,15 @@ void begin_stage(RunContext& run, const io::StageConfig& stage) {
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
 }
 
-// Time, then the force and mean centre of every selection (a collective).
-std::vector<double> selection_row(RunContext& run) {
-  std::vector<double> row{run.state.time};
-  for (const SelectionMeasure& sm : measure_selections(run.state, run.selections, run.collectives))
-    for (const core::Vec3* v : {&sm.force, &sm.mean_x})
-      for (int c = 0; c < 3; ++c) row.push_back((*v)[c]);
-  return row;
+// A row of the reports' series (only when the case has a report); the wall reactions of this
+// step are reduced already. Not twice for one step (a stage's end may fall on a series row).
+void record_report_row(RunContext& run, std::size_t stage) {
+  if (run.config.report.kind.empty()) return;
+  if (!run.report_rows.empty() && run.report_rows.back()[ReportRowLayout::kTime] == run.state.time &&
+      run.report_rows.back()[ReportRowLayout::kStage] == static_cast<double>(stage))
+    return;
+  run.report_rows.push_back(report_row(run.state, run.selections, static_cast<int>(stage),
+                                       run.collectives));
 }
 
 void write_series_row(RunContext& run, const core::Measures& m) {
@@ -71,10 +72,12 @@ void write_series_row(RunContext& run, const core::Measures& m) {
   for (const core::Wall& w : s.walls) {
     for (int c = 0; c < 3; ++c) row.push_back(w.force[c]);
     row.push_back(w.normal_force);
+    for (int c = 0; c < 3; ++c) row.push_back(w.origin[c]);
+    if (w.kind == core::WallKind::kCylinder) row.push_back(w.radius);
   }
-  std::vector<double> sel_row = selection_row(run);
-  row.insert(row.end(), sel_row.begin() + 1, sel_row.end());
-  if (!run.selections.empty()) run.selection_rows.push_back(std::move(sel_row));
+  for (const SelectionMeasure& sm : measure_selections(s, run.selections, run.collectives))
+    for (const core::Vec3* v : {&sm.force, &sm.mean_x})
+      for (int c = 0; c < 3; ++c) row.push_back((*v)[c]);
   run.series.row(row);
 }
 
@@ -99,8 +102,10 @@ std::vector<std::string> series_columns(const core::State& s,
   std::vector<std::string> c{"step", "time", "dt", "kinetic_energy", "unbalanced_ratio",
                              "mean_contact_force", "max_contact_force", "contacts",
                              "wall_contacts", "coordination", "imbalance"};
-  for (const core::Wall& w : s.walls)
-    for (const char* axis : {"_fx", "_fy", "_fz", "_fn"}) c.push_back(w.name + axis);
+  for (const core::Wall& w : s.walls) {
+    for (const char* col : {"_fx", "_fy", "_fz", "_fn", "_x", "_y", "_z"}) c.push_back(w.name + col);
+    if (w.kind == core::WallKind::kCylinder) c.push_back(w.name + "_radius");
+  }
   for (const Selection& sel : selections)
     for (const char* col : {"_fx", "_fy", "_fz", "_x", "_y", "_z"}) c.push_back(sel.name + col);
   return c;
@@ -111,8 +116,10 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
   core::State& s = run.state;
   apply_stage_settings(run, stage);
   if (!resume) begin_stage(run, stage);
-  if (run.selection_rows.empty() && !run.selections.empty())  // the initial state, once
-    run.selection_rows.push_back(selection_row(run));
+  if (run.report_rows.empty() && !run.config.report.kind.empty()) {  // the initial state, once
+    core::reduce_wall_reactions(s, run.collectives);
+    record_report_row(run, index);
+  }
   StageResult result;
   result.name = stage.name;
   if (resume) {
@@ -137,6 +144,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       if (series_due) {
         core::reduce_wall_reactions(s, run.collectives);  // this step's slot forces are still held
         write_series_row(run, m);
+        record_report_row(run, index);
       }
       if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
@@ -175,6 +183,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
   }
   result.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
   core::reduce_wall_reactions(s, run.collectives);
+  record_report_row(run, index);
   result.final = core::measure(s, run.collectives);
   run.series.flush();
   return result;

@@ -38,8 +38,8 @@ struct RunContext {
   io::SnapshotWriter* snapshots;  // null: none
   bool verbose;                   // rank 0 and not quiet
   const std::vector<Selection>& selections;
-  // Per series row: time, then per selection force (3) and mean centre (3); for the reports.
-  std::vector<std::vector<double>> selection_rows;
+  // The reports' series (cases/report_rows.hpp); empty without a [report].
+  std::vector<std::vector<double>> report_rows;
   CheckpointControl* checkpoints = nullptr;  // null: none (dem check)
   std::vector<StageResult> completed;        // stages finished, before a restart too
   double wall_seconds_before = 0.0;          // wall time of the jobs before a restart

@@ -249,9 +249,12 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     ScopedStage t(timers, Stage::kGather);
     gather_forces(s);
   }
-  if (s.wall_reactions_every_step) {
+  const bool servo = std::any_of(s.servos.begin(), s.servos.end(),
+                                 [](const WallServo& v) { return v.active; });
+  if (s.wall_reactions_every_step || servo) {
     ScopedStage t(timers, Stage::kWallReduce);
-    reduce_wall_reactions(s, collectives);
+    if (s.wall_reactions_every_step) reduce_wall_reactions(s, collectives);
+    else reduce_servo_inputs(s, collectives);
     apply_servos(s.walls, s.servos, s.dt);  // before the walls move
   }
   {

@@ -144,9 +144,11 @@ void compute_wall_forces(State& s) {
       next[k].h = best >= 0 ? old[best].h : ContactHistory{};
       if (best >= 0) used[best] = true;
       next[k].normal = t.normal;
-      if (t.gap < -pb.r[i])
+      // Tunnelling: the body's centre behind the wall surface (for a sphere: overlap > radius).
+      // A clump's pebble may overlap more, e.g. just after spheres were replaced by clumps.
+      if ((bd.x[b] - t.point).dot(t.normal) < 0.0)
         s.faults.raise("body ", bd.gid[b], " passed through wall '", wall.name,
-                       "' (overlap > radius); reduce the time step or the wall speed");
+                       "' (its centre is behind the wall); reduce the time step or the wall speed");
       const Vec3 xc = t.point + 0.5 * t.gap * t.normal;  // middle of the overlap
       ContactGeometry g;
       g.normal = t.normal;
@@ -212,39 +214,61 @@ void gather_forces(State& s) {
   }
 }
 
-void reduce_wall_reactions(State& s, Collectives& collectives) {
+namespace {
+
+// The exact sums behind the wall reactions: per wall force (3), torque (3), contact stiffness and
+// normal force, or (servo_only) just the last two for the walls under servo control, an eighth
+// of the data for the reduction of every step.
+void reduce_walls(State& s, Collectives& collectives, bool servo_only) {
   const std::size_t nw = s.walls.size();
   if (nw == 0) return;
-  constexpr int kSums = 8;  // force 3, torque 3, stiffness, normal force
-  std::vector<ExactSum> sums(nw * kSums);
+  constexpr int kFull = 8, kServo = 2;
+  std::vector<int> slot(nw, -1);  // first sum of each reduced wall
+  int n_sums = 0;
+  for (std::size_t w = 0; w < nw; ++w)
+    if (!servo_only || (w < s.servos.size() && s.servos[w].active))
+      slot[w] = n_sums, n_sums += servo_only ? kServo : kFull;
+  if (n_sums == 0) return;
+  const int stiffness = servo_only ? 0 : 6, normal = stiffness + 1;
+  std::vector<ExactSum> sums(n_sums);
   const WallContactList& wl = s.wall_contacts;
   const PebbleStore& pb = s.pebbles;
   for (std::size_t e = 0; e < wl.size(); ++e) {
     const int w = wl.wall[e];
+    if (slot[w] < 0) continue;
+    ExactSum* sum = &sums[slot[w]];
     const Wall& wall = s.walls[w];
     for (int k = 0; k < wl.n_touch[e]; ++k) {
-      const Vec3 force = -wl.slot_force[e * kMaxWallTouches + k];  // reaction on the wall
-      const Vec3 torque = (wl.slot_point[e * kMaxWallTouches + k] - wall.origin).cross(force);
-      for (int c = 0; c < 3; ++c) {
-        sums[w * kSums + c].add(force[c]);
-        sums[w * kSums + 3 + c].add(torque[c]);
+      const Vec3& on_pebble = wl.slot_force[e * kMaxWallTouches + k];
+      if (!servo_only) {
+        const Vec3 force = -on_pebble;  // reaction on the wall
+        const Vec3 torque = (wl.slot_point[e * kMaxWallTouches + k] - wall.origin).cross(force);
+        for (int c = 0; c < 3; ++c) sum[c].add(force[c]), sum[3 + c].add(torque[c]);
       }
       const ContactLaw& law = s.laws.get(pb.material[wl.pebble[e]], wall.material);
-      sums[w * kSums + 6].add(linear_kn_wall(law.emod, pb.r[wl.pebble[e]]));
+      sum[stiffness].add(linear_kn_wall(law.emod, pb.r[wl.pebble[e]]));
       // Pressing on the wall: the force on the pebble along the normal (wall -> pebble).
-      sums[w * kSums + 7].add(wl.slot_force[e * kMaxWallTouches + k].dot(
-          wl.touch[e * kMaxWallTouches + k].normal));
+      sum[normal].add(on_pebble.dot(wl.touch[e * kMaxWallTouches + k].normal));
     }
   }
   collectives.sum_exact(sums);
   for (std::size_t w = 0; w < nw; ++w) {
-    for (int c = 0; c < 3; ++c) {
-      s.walls[w].force[c] = sums[w * kSums + c].value();
-      s.walls[w].torque[c] = sums[w * kSums + 3 + c].value();
-    }
-    s.walls[w].contact_stiffness = sums[w * kSums + 6].value();
-    s.walls[w].normal_force = sums[w * kSums + 7].value();
+    if (slot[w] < 0) continue;
+    const ExactSum* sum = &sums[slot[w]];
+    if (!servo_only)
+      for (int c = 0; c < 3; ++c) {
+        s.walls[w].force[c] = sum[c].value();
+        s.walls[w].torque[c] = sum[3 + c].value();
+      }
+    s.walls[w].contact_stiffness = sum[stiffness].value();
+    s.walls[w].normal_force = sum[normal].value();
   }
 }
+
+}  // namespace
+
+void reduce_wall_reactions(State& s, Collectives& collectives) { reduce_walls(s, collectives, false); }
+
+void reduce_servo_inputs(State& s, Collectives& collectives) { reduce_walls(s, collectives, true); }
 
 }  // namespace dem::core

@@ -17,5 +17,7 @@ void compute_bond_forces(State& state);
 void gather_forces(State& state);
 // Exact global reaction force, torque and contact stiffness of every wall.
 void reduce_wall_reactions(State& state, Collectives& collectives);
+// Only what the servos act on: contact stiffness and normal force of the servo-controlled walls.
+void reduce_servo_inputs(State& state, Collectives& collectives);
 
 }  // namespace dem::core

@@ -12,6 +12,12 @@ double BoxRegion::volume() const {
   return e.x() * e.y() * e.z();
 }
 
+bool CylinderBound::holds(const Vec3& x, double r) const {
+  if (radius <= 0.0) return true;
+  const Vec3 d = x - point;
+  return (d - d.dot(axis) * axis).norm() <= radius - r;
+}
+
 std::vector<SphereSeed> lattice_packing(const LatticeSpec& s) {
   std::vector<SphereSeed> out;
   const double margin = s.radius + s.jitter;
@@ -28,7 +34,7 @@ std::vector<SphereSeed> lattice_packing(const LatticeSpec& s) {
         Vec3 x = s.region.lo + Vec3::Constant(margin) + s.spacing * Vec3(i, j, k);
         for (int d = 0; d < 3; ++d)
           x[d] += s.jitter * (2.0 * counter_uniform(s.seed, kPurposeJitter, index, d) - 1.0);
-        out.push_back({x, s.radius});
+        if (s.inside.holds(x, s.radius)) out.push_back({x, s.radius});
       }
   return out;
 }
@@ -55,7 +61,7 @@ std::vector<SphereSeed> random_packing(const RandomPackSpec& s) {
       if (room < 0.0) fits = false;
       x[d] = s.region.lo[d] + r + room * counter_uniform(s.seed, kPurposePacking, a, d);
     }
-    if (!fits) continue;
+    if (!fits || !s.inside.holds(x, r)) continue;
     for (int dz = -1; dz <= 1 && fits; ++dz)
       for (int dy = -1; dy <= 1 && fits; ++dy)
         for (int dx = -1; dx <= 1 && fits; ++dx) {

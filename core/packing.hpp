@@ -20,8 +20,16 @@ struct BoxRegion {
   double volume() const;
 };
 
+// Keeps spheres wholly inside a cylinder (a triaxial specimen): distance from the axis <= R - r.
+struct CylinderBound {
+  Vec3 point = Vec3::Zero(), axis = Vec3::UnitZ();  // axis unit
+  double radius = 0.0;                               // <= 0: no bound
+  bool holds(const Vec3& x, double r) const;
+};
+
 struct LatticeSpec {
   BoxRegion region;
+  CylinderBound inside;   // sites outside are skipped
   double radius = 0.0;
   double spacing = 0.0;   // centre distance (>= 2 radius)
   double jitter = 0.0;    // uniform +-jitter on each coordinate (m)
@@ -31,6 +39,7 @@ struct LatticeSpec {
 
 struct RandomPackSpec {
   BoxRegion region;
+  CylinderBound inside;  // tries outside are rejected
   double radius_min = 0.0, radius_max = 0.0;  // uniform in [min, max]
   std::int64_t count = 0;                     // spheres wanted
   std::int64_t max_attempts = 0;              // <= 0: 200 * count

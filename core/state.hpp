@@ -57,8 +57,9 @@ struct State {
   std::int64_t step = 0;
   std::int64_t rebuilds = 0;
   bool force_rebuild = true;
-  // Reduce wall reactions over the ranks inside every advance(). Only a wall controller needs
-  // them each step; the stage loop turns this off and reduces when it writes output.
+  // Reduce the full wall reactions over the ranks inside every advance() (unit tests). The stage
+  // loop turns this off: servo walls then get only what the servo acts on each step, and the
+  // full reactions are reduced when output is written.
   bool wall_reactions_every_step = true;
   FaultFlags faults;
 };

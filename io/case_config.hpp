@@ -12,6 +12,7 @@
 
 #include "core/geogrid.hpp"
 #include "core/material.hpp"
+#include "core/packing.hpp"
 #include "core/parallel_bond.hpp"
 #include "core/packing.hpp"
 #include "core/servo.hpp"
@@ -76,6 +77,7 @@ struct BodyGroupConfig {
   core::BoxRegion region{};
   double radius = 0.0, radius_min = 0.0, radius_max = 0.0;
   double spacing = 0.0, jitter = 0.0;
+  core::CylinderBound inside;  // lattice, random: only spheres inside this cylinder wall
   std::int64_t count = -1;
   std::string file;  // LAMMPS data file (type = file)
   std::string molecules;  // type = file: template of the clumps its Molecules section defines
@@ -118,12 +120,16 @@ struct SelectionAction {
 
 // What the run reports from its selections at the end (summary.json; a curve and a plot).
 struct ReportConfig {
-  std::string kind;  // "" | tensile | cantilever
+  std::string kind;  // "" | tensile | cantilever | triaxial
   std::string direction;                  // tensile: a label, e.g. MD or XMD
   std::string clamp_lo, clamp_hi;         // tensile: the two clamp selections
   int axis = 0;                           // tensile: pulling axis
   double width = 0.0;                     // tensile: specimen width (m), for force per width
   std::string tip;                        // cantilever: the free-end selection
+  // triaxial: the platens (plane walls), the confining cylinder, and the stages of loading,
+  // unloading and (optional) reloading by their index in stages.
+  std::string top, bottom, cylinder;
+  int load_stage = -1, unload_stage = -1, reload_stage = -1;
 };
 
 struct StageConfig {

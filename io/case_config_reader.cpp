@@ -448,6 +448,15 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
     if (t.has("clump")) g.clump = read_replacement(t, "clump", c);
     if (g.type == "lattice" || g.type == "random") {
       g.region = read_box(t, "region");
+      if (t.has("inside_wall")) {
+        const std::string name = t.string("inside_wall");
+        const auto it = std::find_if(c.walls.begin(), c.walls.end(),
+                                     [&](const WallConfig& w) { return w.name == name; });
+        t.require(it != c.walls.end(), "inside_wall", "names no [[walls]] entry");
+        t.require(it->type == "cylinder" && it->inside, "inside_wall",
+                  str("must name a cylinder wall with side = \"inside\" ('", name, "' is not one)"));
+        g.inside = {it->point, it->normal, it->radius};
+      }
       if (g.type == "lattice") {
         g.radius = t.number("radius");
         t.require(g.radius > 0.0 && std::isfinite(g.radius), "radius", "must be > 0 (m)");
@@ -736,8 +745,33 @@ void read_report(const TomlTable& top, CaseConfig& c) {
     t->require(r.width > 0.0 && std::isfinite(r.width), "width", "must be > 0 (m): the specimen width");
   } else if (r.kind == "cantilever") {
     r.tip = selection("tip");
+  } else if (r.kind == "triaxial") {
+    auto wall = [&](const char* key, const char* type) {
+      const std::string name = t->string(key);
+      const auto it = std::find_if(c.walls.begin(), c.walls.end(),
+                                   [&](const WallConfig& w) { return w.name == name; });
+      t->require(it != c.walls.end(), key, "names no [[walls]] entry");
+      t->require(it->type == type, key, str("must name a ", type, " wall ('", name, "' is a ",
+                                            it->type, ")"));
+      return name;
+    };
+    r.top = wall("top", "plane");
+    r.bottom = wall("bottom", "plane");
+    r.cylinder = wall("cylinder", "cylinder");
+    auto stage = [&](const char* key) {
+      const std::string name = t->string(key);
+      for (std::size_t k = 0; k < c.stages.size(); ++k)
+        if (c.stages[k].name == name) return static_cast<int>(k);
+      t->fail(key, str("'", name, "' names no [[stages]] entry"));
+    };
+    r.load_stage = stage("load_stage");
+    r.unload_stage = stage("unload_stage");
+    if (t->has("reload_stage")) r.reload_stage = stage("reload_stage");
+    t->require(r.unload_stage > r.load_stage, "unload_stage", "must come after load_stage");
+    t->require(r.reload_stage < 0 || r.reload_stage > r.unload_stage, "reload_stage",
+               "must come after unload_stage");
   } else {
-    t->fail("kind", "must be \"tensile\" or \"cantilever\"");
+    t->fail("kind", "must be \"tensile\", \"cantilever\" or \"triaxial\"");
   }
   t->finish();
 }

@@ -18,7 +18,7 @@
 // config, or whose datasets are missing, of the wrong type or shape, or inconsistent (ids out of
 // range, duplicate global ids) is refused with a core::InputError naming the file and the fault.
 //
-// Layout (schema 1; N bodies, P pebbles, C contacts, W wall entries, B bonds, K breaks, T
+// Layout (schema 2; N bodies, P pebbles, C contacts, W wall entries, B bonds, K breaks, T
 // templates, Q template pebbles, L walls; float64 unless noted; docs/OUTPUTS.md has the table):
 //   /            attrs format, schema_version, complete, code_version, case_name, config_hash,
 //                step, time, dt, dt_prev, dt_critical, rebuilds, ranks (of the writer)
@@ -42,7 +42,7 @@
 //                snapshot_files (one per line); datasets completed_steps (S, int64),
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
 //                selection_first (nsel+1, int64), selection_gid (int64),
-//                selection_rows (R×cols), snapshot_step (int64), snapshot_time
+//                report_rows (R×report_columns; attr report_columns), snapshot_step (int64), snapshot_time
 #pragma once
 #include <mpi.h>
 
@@ -58,7 +58,7 @@
 
 namespace dem::io {
 
-inline constexpr std::int64_t kCheckpointSchema = 1;
+inline constexpr std::int64_t kCheckpointSchema = 2;
 inline constexpr const char* kCheckpointFormat = "geogrid-dem checkpoint";
 
 // A finished stage, as summary.json reports it.
@@ -80,7 +80,7 @@ struct CaseProgress {
   std::vector<CompletedStage> completed;
   std::vector<std::string> selection_names;
   std::vector<std::vector<std::int64_t>> selection_gids;  // sorted
-  std::vector<std::vector<double>> selection_rows;         // the reports' time series
+  std::vector<std::vector<double>> report_rows;  // the reports' time series (equal widths)
   std::vector<SnapshotEntry> snapshots;
   double wall_seconds = 0.0;  // wall time of the run so far, over all its jobs
   std::int64_t jobs = 1;      // runs that made it: 1 + restarts

@@ -325,10 +325,12 @@ CaseProgress read_progress(const CheckpointFile& f) {
   const auto gids = f.int64s("case/selection_gid", 1, first.back());
   for (std::int64_t k = 0; k < nsel; ++k)
     p.selection_gids.emplace_back(gids.begin() + first[k], gids.begin() + first[k + 1]);
-  const int cols = 1 + 6 * static_cast<int>(nsel);  // time, then force and centre per selection
-  const auto values = f.doubles("case/selection_rows", cols, -1);
-  for (std::size_t k = 0; k < values.size(); k += cols)
-    p.selection_rows.emplace_back(values.begin() + k, values.begin() + k + cols);
+  const std::int64_t cols = f.int_attribute("/case", "report_columns");
+  fail_if(cols < 0, f, "/case attribute report_columns is negative");
+  const auto values = f.doubles("case/report_rows", std::max<std::int64_t>(cols, 1), -1);
+  fail_if(cols == 0 && !values.empty(), f, "/case/report_rows holds rows of 0 columns");
+  for (std::size_t k = 0; cols > 0 && k < values.size(); k += cols)
+    p.report_rows.emplace_back(values.begin() + k, values.begin() + k + cols);
   const auto files = f.lines_attribute("/case", "snapshot_files");
   const auto n_snap = static_cast<std::int64_t>(files.size());
   const auto snap_step = f.int64s("case/snapshot_step", 1, n_snap);

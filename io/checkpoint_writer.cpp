@@ -400,14 +400,17 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   h5::write_string_attribute(g.get(), "selection_names", joined_lines(p.selection_names));
   write_replicated(comm, rank, g.get(), xfer, "selection_first", Type::kInt64, 1, sel_first);
   write_replicated(comm, rank, g.get(), xfer, "selection_gid", Type::kInt64, 1, sel_gid);
-  const int cols = 1 + 6 * static_cast<int>(p.selection_names.size());  // as the stage loop
+  const std::int64_t cols =
+      p.report_rows.empty() ? 0 : static_cast<std::int64_t>(p.report_rows.front().size());
   std::vector<double> rows;
-  for (const auto& row : p.selection_rows) {
-    DEM_CHECK(row.size() == static_cast<std::size_t>(cols), "selection row of ", row.size(),
+  for (const auto& row : p.report_rows) {
+    DEM_CHECK(static_cast<std::int64_t>(row.size()) == cols, "report row of ", row.size(),
               " values for ", cols, " columns");
     rows.insert(rows.end(), row.begin(), row.end());
   }
-  write_replicated(comm, rank, g.get(), xfer, "selection_rows", Type::kFloat64, cols, rows);
+  h5::write_attribute(g.get(), "report_columns", Type::kInt64, &cols);
+  write_replicated(comm, rank, g.get(), xfer, "report_rows", Type::kFloat64,
+                   std::max<std::int64_t>(cols, 1), rows);
 
   std::vector<std::string> files;
   std::vector<std::int64_t> snap_step;

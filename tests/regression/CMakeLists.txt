@@ -18,3 +18,13 @@ set_tests_properties(regression_bad_checkpoints PROPERTIES
   LABELS regression
   TIMEOUT 300
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# The triaxial mini case (cases/triaxial/mini.toml, one rank, ~40 s): servo confinement at 50 kPa,
+# clump replacement, loading-unloading; check_triaxial.py asserts the physics and a 10% band
+# around the recorded elastic modulus, and the Fig 4 plot script runs on its output.
+add_test(NAME regression_triaxial_mini
+         COMMAND bash -c "rm -rf triaxial_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/triaxial/mini.toml --out triaxial_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_triaxial.py triaxial_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/triaxial/plot_triaxial.py triaxial_mini/fig4.png triaxial_mini")
+set_tests_properties(regression_triaxial_mini PROPERTIES
+  LABELS regression
+  TIMEOUT 600
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

@@ -55,7 +55,7 @@ expect not_hdf5 "not an HDF5 file" "$work/text.h5"
 expect foreign_hdf5 "not a geogrid-dem checkpoint" "$work/foreign.h5"
 expect missing_file "no such file" "$work/nothing_here.h5"
 mutate schema 'f.attrs["schema_version"] = np.int64(99)'
-expect wrong_schema "schema version 99; this dem reads version 1" "$work/schema.h5"
+expect wrong_schema "schema version 99; this dem reads version 2" "$work/schema.h5"
 mutate incomplete 'del f.attrs["complete"]'
 expect incomplete "incomplete (no complete mark" "$work/incomplete.h5"
 mutate other_case 'f.attrs["case_name"] = np.bytes_("footing")'

@@ -74,6 +74,10 @@ servo_two_areas           | 2 | check @C@/../../verification/servo_confine.toml 
 servo_negative_stress     | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.side.servo.stress_kPa=-5 | key 'stages[1].walls.side.servo.stress_kPa' = -5 ;; must be > 0 (compression)
 servo_with_velocity       | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.top.velocity=[0,0,-1] | stages[1].walls.top.velocity ;; a servo-controlled wall has no set velocity
 servo_no_speed            | 2 | check @C@/../../verification/servo_confine.toml --set stages.confine.walls.top.servo.max_velocity=0 | key 'stages[1].walls.top.servo.max_velocity' = 0 ;; must be > 0 (m/s)
+triaxial_report_not_cyl   | 2 | check @C@/../../../cases/triaxial/mini.toml --set report.cylinder="top" | --set report.cylinder="top" ;; key 'report.cylinder' = 'top' ;; must name a cylinder wall ('top' is a plane)
+triaxial_unload_first     | 2 | check @C@/../../../cases/triaxial/mini.toml --set report.unload_stage="pour" | key 'report.unload_stage' = 'pour' ;; must come after load_stage
+triaxial_no_such_stage    | 2 | check @C@/../../../cases/triaxial/mini.toml --set report.load_stage="press" | key 'report.load_stage' = 'press' ;; names no [[stages]] entry
+inside_wall_plane         | 2 | check @C@/../../../cases/triaxial/mini.toml --set bodies.0.inside_wall="top" | key 'bodies[0].inside_wall' = 'top' ;; must name a cylinder wall with side = "inside"
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
