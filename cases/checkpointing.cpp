@@ -102,6 +102,7 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
     p.selection_gids.emplace_back(sel.gids.begin(), sel.gids.end());
   }
   p.report_rows = run.report_rows;
+  p.report_events = nlohmann::json(run.fabric_events).dump();
   if (run.snapshots) p.snapshots = run.snapshots->entries();
   p.wall_seconds = wall_seconds;
   p.jobs = run.jobs;

@@ -201,6 +201,99 @@ json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const 
   return j;
 }
 
+// Direct shear (paper section 2.2, eqs 5-6, Figs 6-7): per box, the slide d of the lower half
+// from the start of the shear stage, the sliding area A = L (B - d), sigma_n = Fn_platen / A and
+// tau = F_S / A with F_S = (Fx_upper - Fx_lower) / 2, the mean of the two halves' reactions along
+// the slide. Peak: the largest tau; residual: the mean tau from residual_from of slide on.
+// Mohr-Coulomb: phi = atan of the least-squares slope through the origin of tau against the
+// target sigma_n (cohesionless), and a fit tau = c + sigma tan(phi) with a cohesion intercept.
+json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, const core::State& s,
+                         const std::vector<std::vector<double>>& rows,
+                         const std::vector<json>& fabric_events) {
+  const io::ReportConfig& r = c.report;
+  const io::StageConfig& shear = c.stages[r.shear_stage];
+  std::size_t first = rows.size();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i][ReportRowLayout::kStage] >= r.shear_stage) {
+      first = i == 0 ? 0 : i - 1;
+      break;
+    }
+  json j;
+  j["shear_stage"] = r.shear_stage;
+  if (first == rows.size()) return j;
+  std::vector<double> sigma_target, peaks, residuals;
+  json boxes = json::array();
+  for (const io::ReportConfig::ShearBox& box : r.boxes) {
+    const int lo = wall_index(s, box.lower), up = wall_index(s, box.upper), pl = wall_index(s, box.platen);
+    const core::Vec3 dir = shear.wall_velocities.at(box.lower).normalized();
+    auto at = [&](const std::vector<double>& row, int w, int v) { return row[L.wall(w, v)]; };
+    auto origin = [&](const std::vector<double>& row, int w) {
+      return core::Vec3(at(row, w, ReportRowLayout::kOrigin), at(row, w, ReportRowLayout::kOrigin + 1),
+                        at(row, w, ReportRowLayout::kOrigin + 2));
+    };
+    const core::Vec3 start = origin(rows[first], lo);
+    std::vector<double> slide, sigma, tau, time;
+    for (std::size_t i = first; i < rows.size(); ++i) {
+      const auto& row = rows[i];
+      const double d = (origin(row, lo) - start).dot(dir);
+      const double area = r.length * (r.width_along - d);
+      core::Vec3 f_lo, f_up;
+      for (int k = 0; k < 3; ++k)
+        f_lo[k] = at(row, lo, ReportRowLayout::kWallForce + k), f_up[k] = at(row, up, ReportRowLayout::kWallForce + k);
+      slide.push_back(d * 1e3);
+      sigma.push_back(at(row, pl, ReportRowLayout::kNormalForce) / area * 1e-3);
+      tau.push_back(0.5 * (f_up - f_lo).dot(dir) / area * 1e-3);
+      time.push_back(row[ReportRowLayout::kTime]);
+    }
+    std::size_t ipeak = 0;
+    for (std::size_t i = 0; i < tau.size(); ++i)
+      if (tau[i] > tau[ipeak]) ipeak = i;
+    double res = 0.0, sig_mean = 0.0;
+    int n_res = 0;
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      sig_mean += sigma[i] / static_cast<double>(tau.size());
+      if (slide[i] >= r.residual_from * 1e3) res += tau[i], ++n_res;
+    }
+    const double target = shear.wall_servos.at(box.platen).target_stress * 1e-3;
+    sigma_target.push_back(target);
+    peaks.push_back(tau[ipeak]);
+    residuals.push_back(n_res > 0 ? res / n_res : std::nan(""));
+    boxes.push_back({{"lower", box.lower}, {"normal_stress_kPa", target},
+                     {"mean_measured_normal_stress_kPa", sig_mean},
+                     {"peak_shear_stress_kPa", tau[ipeak]}, {"slide_at_peak_mm", slide[ipeak]},
+                     {"residual_shear_stress_kPa", number_or_null(residuals.back())},
+                     {"residual_points", n_res}, {"max_slide_mm", slide.back()},
+                     {"curve_time", time}, {"curve_slide_mm", slide},
+                     {"curve_normal_stress_kPa", sigma}, {"curve_shear_stress_kPa", tau}});
+  }
+  // Mohr-Coulomb fits over the boxes.
+  auto fit = [&](const std::vector<double>& t, json& out, const std::string& name) {
+    double sxx = 0.0, sxy = 0.0, mx = 0.0, my = 0.0;
+    const double n = static_cast<double>(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      sxx += sigma_target[k] * sigma_target[k], sxy += sigma_target[k] * t[k];
+      mx += sigma_target[k] / n, my += t[k] / n;
+    }
+    out["phi_" + name + "_deg"] = number_or_null(std::atan(sxy / sxx) * 180.0 / std::numbers::pi);
+    double cxx = 0.0, cxy = 0.0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      cxx += (sigma_target[k] - mx) * (sigma_target[k] - mx), cxy += (sigma_target[k] - mx) * (t[k] - my);
+    const double slope = t.size() >= 2 && cxx > 0.0 ? cxy / cxx : std::nan("");
+    out["phi_" + name + "_fit_deg"] = number_or_null(std::atan(slope) * 180.0 / std::numbers::pi);
+    out["cohesion_" + name + "_kPa"] = number_or_null(my - slope * mx);
+  };
+  j["normal_stress_kPa"] = sigma_target;
+  j["peak_shear_stress_kPa"] = peaks;
+  j["residual_shear_stress_kPa"] = json::array();
+  for (double v : residuals) j["residual_shear_stress_kPa"].push_back(number_or_null(v));
+  fit(peaks, j, "peak");
+  fit(residuals, j, "residual");
+  j["shear_velocity_m_per_s"] = shear.wall_velocities.at(r.boxes.front().lower).norm();
+  j["fabric"] = fabric_events;
+  j["boxes"] = boxes;
+  return j;
+}
+
 // Writes one CSV of the named curve_* arrays (equal lengths), atomically.
 void write_curve_csv(const std::filesystem::path& out, const json& report,
                      const std::vector<std::string>& columns) {
@@ -224,7 +317,8 @@ void write_curve_csv(const std::filesystem::path& out, const json& report,
 }  // namespace
 
 json make_report(const io::CaseConfig& c, const std::vector<Selection>& selections,
-                 const core::State& state, const std::vector<std::vector<double>>& rows) {
+                 const core::State& state, const std::vector<std::vector<double>>& rows,
+                 const std::vector<json>& fabric_events) {
   const io::ReportConfig& r = c.report;
   const ReportRowLayout layout = report_row_layout(state, selections);
   json j;
@@ -233,6 +327,7 @@ json make_report(const io::CaseConfig& c, const std::vector<Selection>& selectio
   if (r.kind == "tensile") j.update(tensile_report(r, layout, selections, rows));
   else if (r.kind == "cantilever") j.update(cantilever_report(r, layout, selections, rows));
   else if (r.kind == "triaxial") j.update(triaxial_report(r, layout, state, rows));
+  else if (r.kind == "direct_shear") j.update(direct_shear_report(c, layout, state, rows, fabric_events));
   return j;
 }
 

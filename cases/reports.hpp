@@ -22,7 +22,8 @@ namespace dem::cases {
 
 // rows: the reports' series (cases/report_rows.hpp) of this state's selections and walls.
 nlohmann::json make_report(const io::CaseConfig& config, const std::vector<Selection>& selections,
-                           const core::State& state, const std::vector<std::vector<double>>& rows);
+                           const core::State& state, const std::vector<std::vector<double>>& rows,
+                           const std::vector<nlohmann::json>& fabric_events = {});
 // report_curve.csv: tensile (strain, force_kN_per_m), triaxial (time, stage, strains, stresses,
 // porosity); nothing for other kinds.
 void write_report_curve(const std::filesystem::path& out, const nlohmann::json& report);

@@ -100,6 +100,14 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   for (std::size_t k = 0; k < p.selections.size(); ++k)
     p.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
                                 p.progress.selection_gids[k].end());
+  try {
+    if (!nlohmann::json::parse(p.progress.report_events).is_array())
+      throw InputError(str("checkpoint ", p.checkpoint.string(),
+                           ": /case attribute report_events is not a JSON array"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(str("checkpoint ", p.checkpoint.string(),
+                         ": /case attribute report_events is not JSON (", e.what(), ")"));
+  }
   const int width = report_row_layout(p.state, p.selections).width();
   for (const auto& row : p.progress.report_rows)
     if (static_cast<int>(row.size()) != width)
@@ -222,9 +230,11 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   core::StageTimers timers;
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
-                 p.selections, {}, &checkpoints, {}, 0.0, 1};
+                 p.selections, {}, {}, &checkpoints, {}, 0.0, 1};
   if (p.restarted) {
     run.report_rows = p.progress.report_rows;
+    for (const nlohmann::json& ev : nlohmann::json::parse(p.progress.report_events))
+      run.fabric_events.push_back(ev);
     for (const io::CompletedStage& c : p.progress.completed)
       run.completed.push_back({c.name, c.steps, c.time, c.wall_seconds, c.end_reason, c.final});
     run.wall_seconds_before = p.progress.wall_seconds;
@@ -288,10 +298,11 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   summary["templates"] = templates_json(p.templates);
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
-    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows);
+    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows, run.fabric_events);
     summary["report"] = report;
     for (const auto& [key, value] : report.items())
-      if (!value.is_array()) summary[key] = value;  // the stable top-level keys
+      // The stable top-level keys: all but the curves and the per-box details.
+      if (key.find("curve") == std::string::npos && key != "boxes") summary[key] = value;
     if (root) write_report_curve(out, report);
   }
   if (root) {

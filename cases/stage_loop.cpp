@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "cases/case_builder.hpp"
 #include "cases/checkpointing.hpp"
+#include "cases/fabric_measure.hpp"
 #include "cases/report_rows.hpp"
 #include "cases/selections.hpp"
 #include "cases/snapshots.hpp"
@@ -50,6 +52,64 @@ void begin_stage(RunContext& run, const io::StageConfig& stage) {
     core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),
                                       clump_match(stage.replace), stage.replace.seed);
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
+}
+
+// Walls whose stage velocity rises smoothly: v(t) = v 1/2 (1 - cos(pi t / T)) for t < T (t: time
+// in the stage at the start of the step), so a shear box starts without a jolt (paper 2.2).
+struct WallRamp {
+  std::size_t wall;
+  core::Vec3 velocity;
+  double time;
+};
+
+std::vector<WallRamp> wall_ramps(const core::State& s, const io::StageConfig& stage) {
+  std::vector<WallRamp> out;
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (const auto it = stage.wall_ramps.find(s.walls[w].name); it != stage.wall_ramps.end())
+      out.push_back({w, stage.wall_velocities.at(it->first), it->second});
+  return out;
+}
+
+void apply_ramps(core::State& s, const std::vector<WallRamp>& ramps, double stage_time) {
+  for (const WallRamp& r : ramps) {
+    const double f = stage_time < r.time ? 0.5 * (1.0 - std::cos(std::numbers::pi * stage_time / r.time)) : 1.0;
+    s.walls[r.wall].velocity = f * r.velocity;
+  }
+}
+
+// The direct shear report's fabric moments: when the slide of its lower box first reaches each
+// of fabric_at (in the shear stage), the fabric of the region, and a snapshot (Fig 8 a-c).
+struct FabricWatch {
+  int wall = -1;
+  core::Vec3 start = core::Vec3::Zero();
+};
+
+FabricWatch fabric_watch(const RunContext& run, std::size_t stage) {
+  const io::ReportConfig& r = run.config.report;
+  FabricWatch f;
+  if (r.kind != "direct_shear" || !r.fabric_region || static_cast<int>(stage) != r.shear_stage)
+    return f;
+  for (std::size_t w = 0; w < run.config.walls.size(); ++w)
+    if (run.config.walls[w].name == r.fabric_wall) f.wall = static_cast<int>(w), f.start = run.config.walls[w].point;
+  return f;
+}
+
+void record_fabric(RunContext& run, const FabricWatch& f) {
+  if (f.wall < 0) return;
+  const io::ReportConfig& r = run.config.report;
+  const double slide = (run.state.walls[f.wall].origin - f.start).norm();
+  while (run.fabric_events.size() < r.fabric_at.size() &&
+         slide >= r.fabric_at[run.fabric_events.size()]) {
+    const double at = r.fabric_at[run.fabric_events.size()];
+    nlohmann::json ev = measure_fabric(run.state, *r.fabric_region, run.collectives);
+    ev["label"] = core::str(at * 1e3, " mm");
+    ev["at_mm"] = at * 1e3;
+    ev["slide_mm"] = slide * 1e3;
+    ev["step"] = run.state.step;
+    ev["time"] = run.state.time;
+    run.fabric_events.push_back(std::move(ev));
+    if (run.snapshots) write_snapshot(run);
+  }
 }
 
 // A row of the reports' series (only when the case has a report); the wall reactions of this
@@ -131,7 +191,10 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
   auto last_print = start;
   const io::OutputConfig& out = run.config.output;
   double ratio = std::numeric_limits<double>::infinity();
+  const std::vector<WallRamp> ramps = wall_ramps(s, stage);
+  const FabricWatch fabric = fabric_watch(run, index);
   for (;;) {
+    apply_ramps(s, ramps, result.time);
     core::advance(s, run.halo, run.collectives, run.timers);
     ++result.steps;
     result.time += s.dt;
@@ -152,6 +215,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       }
     }
     if (out.snapshot_interval > 0 && s.step % out.snapshot_interval == 0) write_snapshot(run);
+    record_fabric(run, fabric);
     if (stage.max_steps > 0 && result.steps >= stage.max_steps) {
       result.end_reason = "max_steps";
       break;

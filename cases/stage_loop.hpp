@@ -3,6 +3,7 @@
 // progress lines on the way. Stop decisions use only exactly reduced quantities, so they happen
 // at the same step on any rank count.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <mpi.h>
 
 #include <string>
@@ -40,6 +41,8 @@ struct RunContext {
   const std::vector<Selection>& selections;
   // The reports' series (cases/report_rows.hpp); empty without a [report].
   std::vector<std::vector<double>> report_rows;
+  // Contact fabric records taken during the run (direct_shear report), in order.
+  std::vector<nlohmann::json> fabric_events;
   CheckpointControl* checkpoints = nullptr;  // null: none (dem check)
   std::vector<StageResult> completed;        // stages finished, before a restart too
   double wall_seconds_before = 0.0;          // wall time of the jobs before a restart

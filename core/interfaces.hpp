@@ -8,6 +8,7 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/exact_sum.hpp"
@@ -27,6 +28,8 @@ class Collectives {
   virtual std::int64_t sum(std::int64_t local) = 0;
   virtual std::uint64_t sum_wrapping(std::uint64_t local) = 0;  // modulo 2^64 (hashes)
   virtual void sum_exact(std::span<ExactSum> sums) = 0;  // in place
+  // Every rank's values, concatenated in rank order, on every rank (for small diagnostics).
+  virtual std::vector<double> gather_all(std::span<const double> local) = 0;
   // Throws RuntimeFault on every rank if any rank raised a fault (message of the lowest rank).
   virtual void throw_if_any(const FaultFlags& faults) = 0;
 };

@@ -8,7 +8,11 @@ namespace dem::core {
 
 double servo_area(const std::vector<Wall>& walls, const std::vector<WallServo>& servos, int w) {
   const WallServo& s = servos[w];
-  if (s.area > 0.0) return s.area;
+  if (s.area > 0.0) {
+    if (s.shrink_wall < 0) return s.area;
+    const double slid = (walls[s.shrink_wall].origin - s.shrink_origin0).norm();
+    return std::max(s.area - s.shrink_length * slid, 1e-3 * s.area);  // never zero
+  }
   if (s.area_of_cylinder >= 0) {
     const double r = walls[s.area_of_cylinder].radius;
     return std::numbers::pi * r * r;
@@ -32,6 +36,8 @@ void apply_servos(std::vector<Wall>& walls, const std::vector<WallServo>& servos
     }
     if (wall.kind == WallKind::kCylinder) {
       wall.radial_velocity = wall.inside ? u : -u;
+    } else if (wall.kind == WallKind::kMesh) {
+      wall.velocity = -u * s.push_direction;
     } else {
       wall.velocity = -u * wall.normal;
     }

@@ -130,6 +130,19 @@ struct ReportConfig {
   // unloading and (optional) reloading by their index in stages.
   std::string top, bottom, cylinder;
   int load_stage = -1, unload_stage = -1, reload_stage = -1;
+  // direct_shear: split boxes (the sliding lower half, the fixed upper half, the servo platen)
+  // sheared in one stage; L across the slide, B along it (area L (B - d), paper eqs 5-6); the
+  // residual is the mean from residual_from (m) of slide on; contact fabric (MODELS.md f) in a
+  // region at given slides of the lower half fabric_wall.
+  struct ShearBox {
+    std::string lower, upper, platen;
+  };
+  std::vector<ShearBox> boxes;
+  int shear_stage = -1;
+  double length = 0.0, width_along = 0.0, residual_from = 0.0;
+  std::string fabric_wall;
+  std::optional<core::BoxRegion> fabric_region;
+  std::vector<double> fabric_at;  // m, increasing
 };
 
 struct StageConfig {
@@ -143,6 +156,7 @@ struct StageConfig {
   std::optional<core::Vec3> gravity;
   std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
   std::map<std::string, core::Vec3> wall_velocities;
+  std::map<std::string, double> wall_ramps;  // s: the velocity rises as 1/2 (1 - cos(pi t / T))
   std::map<std::string, core::WallServo> wall_servos;  // wall indices resolved
   std::map<std::string, SelectionAction> selection_actions;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json

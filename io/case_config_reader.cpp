@@ -533,8 +533,13 @@ core::WallServo read_servo(const TomlTable& t, const CaseConfig& c, const std::s
   s.active = true;
   s.target_stress = 1e3 * t.number("stress_kPa");
   t.require(s.target_stress > 0.0, "stress_kPa", "must be > 0 (compression)");
-  if (w.type != "plane" && w.type != "cylinder")
-    t.fail("stress_kPa", "a servo drives a plane or a cylinder wall, not a " + w.type);
+  if (w.type == "mesh") {
+    if (!t.has("push_direction"))
+      t.fail("push_direction", "is required for a mesh wall: the direction into the sample");
+    s.push_direction = t.vec3("push_direction");
+    t.require(s.push_direction.norm() > 0.0, "push_direction", "must be a non-zero vector");
+    s.push_direction.normalize();
+  }
   s.gain_factor = t.number("gain", 0.5);
   t.require(s.gain_factor > 0.0 && s.gain_factor <= 1.0, "gain", "must be in (0, 1] (alpha)");
   s.max_velocity = t.number("max_velocity");
@@ -567,6 +572,15 @@ core::WallServo read_servo(const TomlTable& t, const CaseConfig& c, const std::s
   if (sources != 1)
     t.fail("stress_kPa", "give the loaded area once: area (m^2), area_of_cylinder (a plane) or "
                          "height_between (a cylinder)");
+  if (t.has("shrink_with")) {
+    const std::string other = t.string("shrink_with");
+    s.shrink_wall = wall_index(c, other);
+    t.require(s.shrink_wall >= 0 && s.area > 0.0, "shrink_with",
+              "must name a wall, with a fixed area (a shear box: A = area - shrink_length * slide)");
+    s.shrink_origin0 = c.walls[s.shrink_wall].point;
+    s.shrink_length = t.number("shrink_length");
+    t.require(s.shrink_length > 0.0, "shrink_length", "must be > 0 (m): the box length L across the slide");
+  }
   t.finish();
   return s;
 }
@@ -639,6 +653,11 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
           s.wall_servos[name] = read_servo(*servo, c, name);
         } else {
           s.wall_velocities[name] = props->vec3("velocity");
+          if (props->has("ramp_time")) {
+            const double ramp = props->number("ramp_time");
+            props->require(ramp > 0.0, "ramp_time", "must be > 0 (s): the velocity rises smoothly over it");
+            s.wall_ramps[name] = ramp;
+          }
         }
         props->finish();
       }
@@ -724,6 +743,52 @@ void read_selections(const TomlTable& top, CaseConfig& c) {
   }
 }
 
+// [report] kind = "direct_shear" (docs/CONFIG.md).
+void read_direct_shear_report(const TomlTable& t, CaseConfig& c) {
+  ReportConfig& r = c.report;
+  const std::string stage = t.string("shear_stage");
+  for (std::size_t k = 0; k < c.stages.size(); ++k)
+    if (c.stages[k].name == stage) r.shear_stage = static_cast<int>(k);
+  t.require(r.shear_stage >= 0, "shear_stage", "names no [[stages]] entry");
+  const StageConfig& shear = c.stages[r.shear_stage];
+  r.length = t.number("length");
+  t.require(r.length > 0.0, "length", "must be > 0 (m): the box size L across the slide");
+  r.width_along = t.number("width");
+  t.require(r.width_along > 0.0, "width", "must be > 0 (m): the box size B along the slide");
+  r.residual_from = 1e-3 * t.number("residual_from_mm");
+  t.require(r.residual_from >= 0.0, "residual_from_mm", "must be >= 0 (mm of slide)");
+  for (const TomlTable& b : t.array_of_tables("boxes")) {
+    ReportConfig::ShearBox box;
+    auto wall = [&](const char* key) {
+      const std::string name = b.string(key);
+      b.require(wall_index(c, name) >= 0, key, "names no [[walls]] entry");
+      return name;
+    };
+    box.lower = wall("lower");
+    box.upper = wall("upper");
+    box.platen = wall("platen");
+    b.require(shear.wall_velocities.count(box.lower) == 1, "lower",
+              str("must be moved by the shear stage '", stage, "' (a velocity there)"));
+    b.require(shear.wall_servos.count(box.platen) == 1, "platen",
+              str("must be servo-controlled in the shear stage '", stage, "'"));
+    b.finish();
+    r.boxes.push_back(box);
+  }
+  t.require(!r.boxes.empty(), "boxes", "must list at least one box { lower, upper, platen }");
+  if (t.has("fabric_box")) {
+    r.fabric_wall = t.string("fabric_box");
+    const bool lower = std::any_of(r.boxes.begin(), r.boxes.end(),
+                                   [&](const auto& b) { return b.lower == r.fabric_wall; });
+    t.require(lower, "fabric_box", "must name the lower wall of one of the boxes");
+    r.fabric_region = read_box(t, "fabric_region");
+    const auto at = t.numbers("fabric_at_mm", 0);
+    for (double mm : at) r.fabric_at.push_back(1e-3 * mm);
+    t.require(!r.fabric_at.empty() && std::is_sorted(r.fabric_at.begin(), r.fabric_at.end()) &&
+                  r.fabric_at.front() >= 0.0,
+              "fabric_at_mm", "must be a non-empty increasing list of slides >= 0 (mm)");
+  }
+}
+
 void read_report(const TomlTable& top, CaseConfig& c) {
   const auto t = top.table("report");
   if (!t) return;
@@ -770,8 +835,10 @@ void read_report(const TomlTable& top, CaseConfig& c) {
     t->require(r.unload_stage > r.load_stage, "unload_stage", "must come after load_stage");
     t->require(r.reload_stage < 0 || r.reload_stage > r.unload_stage, "reload_stage",
                "must come after unload_stage");
+  } else if (r.kind == "direct_shear") {
+    read_direct_shear_report(*t, c);
   } else {
-    t->fail("kind", "must be \"tensile\", \"cantilever\" or \"triaxial\"");
+    t->fail("kind", "must be \"tensile\", \"cantilever\", \"triaxial\" or \"direct_shear\"");
   }
   t->finish();
 }

@@ -42,7 +42,7 @@
 //                snapshot_files (one per line); datasets completed_steps (S, int64),
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
 //                selection_first (nsel+1, int64), selection_gid (int64),
-//                report_rows (R×report_columns; attr report_columns), snapshot_step (int64), snapshot_time
+//                report_rows (R×report_columns; attrs report_columns, report_events (JSON)), snapshot_step (int64), snapshot_time
 #pragma once
 #include <mpi.h>
 
@@ -81,6 +81,7 @@ struct CaseProgress {
   std::vector<std::string> selection_names;
   std::vector<std::vector<std::int64_t>> selection_gids;  // sorted
   std::vector<std::vector<double>> report_rows;  // the reports' time series (equal widths)
+  std::string report_events = "[]";  // JSON array: the fabric records taken so far
   std::vector<SnapshotEntry> snapshots;
   double wall_seconds = 0.0;  // wall time of the run so far, over all its jobs
   std::int64_t jobs = 1;      // runs that made it: 1 + restarts

@@ -325,6 +325,7 @@ CaseProgress read_progress(const CheckpointFile& f) {
   const auto gids = f.int64s("case/selection_gid", 1, first.back());
   for (std::int64_t k = 0; k < nsel; ++k)
     p.selection_gids.emplace_back(gids.begin() + first[k], gids.begin() + first[k + 1]);
+  p.report_events = f.string_attribute("/case", "report_events");
   const std::int64_t cols = f.int_attribute("/case", "report_columns");
   fail_if(cols < 0, f, "/case attribute report_columns is negative");
   const auto values = f.doubles("case/report_rows", std::max<std::int64_t>(cols, 1), -1);

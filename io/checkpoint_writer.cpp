@@ -409,6 +409,7 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
     rows.insert(rows.end(), row.begin(), row.end());
   }
   h5::write_attribute(g.get(), "report_columns", Type::kInt64, &cols);
+  h5::write_string_attribute(g.get(), "report_events", p.report_events);
   write_replicated(comm, rank, g.get(), xfer, "report_rows", Type::kFloat64,
                    std::max<std::int64_t>(cols, 1), rows);
 

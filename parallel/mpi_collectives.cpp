@@ -48,6 +48,19 @@ std::uint64_t MpiCollectives::sum_wrapping(std::uint64_t local) {
   return out;
 }
 
+std::vector<double> MpiCollectives::gather_all(std::span<const double> local) {
+  const int mine = static_cast<int>(local.size());
+  std::vector<int> counts(size_), offsets(size_, 0);
+  check_mpi(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_),
+            "MPI_Allgather(counts)");
+  for (int r = 1; r < size_; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> out(static_cast<std::size_t>(offsets.back() + counts.back()));
+  check_mpi(MPI_Allgatherv(local.data(), mine, MPI_DOUBLE, out.data(), counts.data(),
+                           offsets.data(), MPI_DOUBLE, comm_),
+            "MPI_Allgatherv(values)");
+  return out;
+}
+
 void MpiCollectives::sum_exact(std::span<core::ExactSum> sums) {
   if (size_ == 1 || sums.empty()) return;
   constexpr int n = core::ExactSum::kLimbs;

@@ -23,6 +23,7 @@ class MpiCollectives final : public core::Collectives {
   double min(double local) override;
   std::int64_t sum(std::int64_t local) override;
   std::uint64_t sum_wrapping(std::uint64_t local) override;
+  std::vector<double> gather_all(std::span<const double> local) override;
   void sum_exact(std::span<core::ExactSum> sums) override;
   void throw_if_any(const core::FaultFlags& faults) override;
 

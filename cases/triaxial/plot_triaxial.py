@@ -38,7 +38,8 @@ def main(argv):
         q = [r["deviator_kPa"] for r in rows]
         line, = ax.plot(strain, q, "-", lw=1.2, label=f"{label}: E = {report['elastic_modulus_MPa']:.0f} MPa")
         # The unloading branch's fitted line, drawn over that branch.
-        unload = [i for i, r in enumerate(rows) if int(r["stage"]) == report["unload_stage"]]
+        unload_stage = report.get("unload_stage", report["load_stage"] + 1)
+        unload = [i for i, r in enumerate(rows) if int(r["stage"]) == unload_stage]
         if unload:
             i0 = max(unload[0] - 1, 0)
             e = [strain[i] for i in range(i0, unload[-1] + 1)]

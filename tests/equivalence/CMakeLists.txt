@@ -68,3 +68,15 @@ add_test(NAME equivalence_servo_walls_np1_np2
                  ${PROJECT_SOURCE_DIR}/tests/verification/servo_confine.toml 1 2 2>1@40000)
 set_tests_properties(equivalence_servo_walls_np1_np2 PROPERTIES
                      TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# The direct shear mini case cut short (a short pour, the shear to about 1 mm): sliding mesh
+# boxes with a ramped velocity, servo platens on a shrinking area, the fabric records and the
+# report give the same bits on 1 and 2 ranks and across a restart in the middle of the shear.
+add_test(NAME equivalence_direct_shear_np1_np2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
+                 ${PROJECT_SOURCE_DIR}/cases/direct_shear/mini_spheres.toml 1 2 2>1@27000 --
+                 --set stages.pour.max_time=0.12 --set stages.consolidate.max_time=0.02
+                 --set stages.settle_spheres.max_time=0.01 --set stages.shear.max_time=0.02
+                 --set report.fabric_at_mm=[0.0,0.3])
+set_tests_properties(equivalence_direct_shear_np1_np2 PROPERTIES
+                     TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")

@@ -49,8 +49,10 @@ def results(s):
     # What may differ: timings, memory, the rank count itself, halo traffic and work imbalance.
     drop = {"wall_seconds", "timers", "peak_rss_kb", "timed_seconds", "bodies_steps_per_second",
             "ranks", "halo", "jobs"}
+    # Measures: the imbalance, and the neighbour-list size (a restart builds its first lists
+    # with twice the skin, core::rebuild_for_restart, until the next rebuild) may differ.
     def measures(m):
-        return {k: v for k, v in m.items() if k != "imbalance"} if m else m
+        return {k: v for k, v in m.items() if k not in ("imbalance", "candidate_pairs")} if m else m
     r = {k: v for k, v in s.items() if k not in drop}
     r["final"] = measures(r.get("final"))
     r["stages"] = [{k: (measures(v) if k == "final" else v) for k, v in st.items() if k != "wall_seconds"}
@@ -64,6 +66,12 @@ for c in configs:
             series(c) == series(configs[0]))
     print(f"{c:>12}: ranks {s['ranks']} state_hash {s['state_hash']} steps {s['steps']} "
           f"contacts {s['final']['contacts']} {'same' if same else 'DIFFERENT'}")
+    if not same:  # say where
+        a, b = results(s), results(ref)
+        keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+        print(f"{'':>14}summary keys that differ: {keys}")
+        if series(c) != series(configs[0]):
+            print(f"{'':>14}series.csv differs")
     ok &= same
 if "bonds" in ref:  # a bonded case must break bonds, or the check says nothing about breakage
     b = ref["bonds"]

@@ -15,6 +15,9 @@ class LocalCollectives final : public core::Collectives {
   std::int64_t sum(std::int64_t local) override { return local; }
   std::uint64_t sum_wrapping(std::uint64_t local) override { return local; }
   void sum_exact(std::span<core::ExactSum>) override {}
+  std::vector<double> gather_all(std::span<const double> local) override {
+    return {local.begin(), local.end()};
+  }
   void throw_if_any(const core::FaultFlags& faults) override {
     if (faults.raised()) throw core::RuntimeFault(faults.message());
   }

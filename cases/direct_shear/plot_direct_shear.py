@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""Plots of direct shear runs like the paper's Figs 6 and 7.
+
+usage: plot_direct_shear.py OUT_PREFIX RUN_DIR[=LABEL] [RUN_DIR[=LABEL] ...]
+
+Writes OUT_PREFIX_fig6.png (shear stress against shear displacement, one line per normal stress
+and run) and OUT_PREFIX_fig7.png (peak and residual shear stress against normal stress, with the
+Mohr-Coulomb lines through the origin whose angles are phi_peak_deg and phi_residual_deg).
+Each RUN_DIR holds the summary.json of a `dem run` of a direct_shear case.
+"""
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PAPER = {"normal": [25, 50, 75], "peak": [36, 67, 102], "phi_peak": 53.0, "phi_residual": 36.0}
+
+
+def main(argv):
+    if len(argv) < 3:
+        sys.exit(__doc__)
+    prefix, runs = argv[1], []
+    for spec in argv[2:]:
+        folder, _, label = spec.partition("=")
+        with open(f"{folder}/summary.json") as f:
+            s = json.load(f)
+        runs.append((label or s["case"], s["report"]))
+    styles = ["-", "--", ":", "-."]
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for k, (label, r) in enumerate(runs):
+        for box in r["boxes"]:
+            ax.plot(box["curve_slide_mm"], box["curve_shear_stress_kPa"], styles[k % 4], lw=1.0,
+                    label=f"{label}, σn = {box['normal_stress_kPa']:g} kPa")
+    ax.set_xlabel("shear displacement (mm)")
+    ax.set_ylabel("shear stress τ (kPa)")
+    ax.set_title("Direct shear (paper Fig 6)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(f"{prefix}_fig6.png", dpi=130)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    top = max(max(r["normal_stress_kPa"]) for _, r in runs) * 1.1
+    for k, (label, r) in enumerate(runs):
+        for key, marker, phi in (("peak", "o", r["phi_peak_deg"]), ("residual", "s", r["phi_residual_deg"])):
+            values = r[f"{key}_shear_stress_kPa"]
+            line, = ax.plot(r["normal_stress_kPa"], values, marker, label=f"{label} {key}: φ = {phi:.1f}°")
+            ax.plot([0, top], [0, top * math.tan(math.radians(phi))], styles[k % 4], color=line.get_color(), lw=0.8)
+    ax.plot(PAPER["normal"], PAPER["peak"], "k^", label=f"paper peak (φ ≈ {PAPER['phi_peak']:g}°)")
+    ax.plot([0, top], [0, top * math.tan(math.radians(PAPER["phi_residual"]))], "k:", lw=0.8,
+            label=f"paper residual φ ≈ {PAPER['phi_residual']:g}°")
+    ax.set_xlim(0, top)
+    ax.set_ylim(0, None)
+    ax.set_xlabel("normal stress σn (kPa)")
+    ax.set_ylabel("shear stress τ (kPa)")
+    ax.set_title("Mohr-Coulomb envelopes (paper Fig 7)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(f"{prefix}_fig7.png", dpi=130)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""Regression check of the direct shear mini case (cases/direct_shear/mini_spheres.toml).
+
+usage: check_direct_shear.py RUN_DIR
+
+Physical checks that would fail if the sliding boxes, the servo on the shrinking area, the
+stresses of eqs 5-6 or the fabric were wrong, and a band around the recorded peak friction angle.
+"""
+import json
+import math
+import sys
+
+REFERENCE_PHI_PEAK = 40.4   # deg, mini_spheres.toml, recorded 2026-12-14 (REPORT.md)
+PHI_BAND = 4.0              # deg
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+s = json.load(open(f"{sys.argv[1]}/summary.json"))
+r = s["report"]
+check(r["kind"] == "direct_shear" and s["normal_stress_kPa"] == [25.0, 50.0, 75.0],
+      "three boxes at 25, 50, 75 kPa, the lists at the top level of summary.json")
+for box in r["boxes"]:
+    sn = box["normal_stress_kPa"]
+    check(abs(box["mean_measured_normal_stress_kPa"] / sn - 1.0) < 0.2,
+          f"{sn:g} kPa box: the servo holds sigma_n on L (B - d) ({box['mean_measured_normal_stress_kPa']:.2f} kPa)")
+    check(abs(box["max_slide_mm"] - 20.2) < 0.05, f"{sn:g} kPa box slid {box['max_slide_mm']:.3f} mm (20.2 planned)")
+    check(1.0 < box["slide_at_peak_mm"] < 15.0, f"{sn:g} kPa box peaks at {box['slide_at_peak_mm']:.2f} mm")
+    check(box["residual_shear_stress_kPa"] < box["peak_shear_stress_kPa"], f"{sn:g} kPa box softens after the peak")
+    check(box["curve_shear_stress_kPa"][0] < 0.2 * box["peak_shear_stress_kPa"], "no shear stress before the slide")
+peaks = r["peak_shear_stress_kPa"]
+check(peaks[0] < peaks[1] < peaks[2], f"peaks grow with sigma_n: {', '.join(f'{p:.1f}' for p in peaks)} kPa")
+check(abs(r["phi_peak_deg"] - REFERENCE_PHI_PEAK) < PHI_BAND,
+      f"phi_peak {r['phi_peak_deg']:.2f} deg within {PHI_BAND} of {REFERENCE_PHI_PEAK}")
+check(r["phi_residual_deg"] < r["phi_peak_deg"], f"phi_residual {r['phi_residual_deg']:.2f} deg below the peak")
+check(math.isclose(math.degrees(math.atan(sum(a * b for a, b in zip(r["normal_stress_kPa"], peaks)) /
+                                          sum(a * a for a in r["normal_stress_kPa"]))), r["phi_peak_deg"]),
+      "phi_peak is the least-squares angle through the origin")
+fab = s["fabric"]
+check([f["at_mm"] for f in fab] == [0.0, 5.0, 20.0], "fabric at 0, 5 and 20 mm")
+check(all(f["contacts"] > 50 for f in fab), f"fabric zones hold {[f['contacts'] for f in fab]} contacts")
+check(fab[0]["a_t"] < 0.02 and fab[1]["a_t"] > 2 * fab[0]["a_t"],
+      f"no tangential-force anisotropy before the shear (frictionless preparation): a_t {fab[0]['a_t']:.4f} -> {fab[1]['a_t']:.4f}")
+check(fab[1]["a_n"] > fab[0]["a_n"], f"normal-force anisotropy grows with shear: {fab[0]['a_n']:.3f} -> {fab[1]['a_n']:.3f}")
+check(abs(sum(e * (2 * math.pi / len(fab[0]["E"])) for e in fab[0]["E"]) - 1.0) < 1e-9, "E(theta) integrates to 1")
+if failures:
+    sys.exit(f"{len(failures)} check(s) failed")
