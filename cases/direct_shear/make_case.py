@@ -146,27 +146,14 @@ gravity = [0.0, 0.0, -9.81]
     if clumps:
         text.append("\n" + TEMPLATE)
     for k, y0 in zip(boxes, [i * (L + gap) for i in range(len(boxes))]):
-        text.append(f"""
+        for part, z0 in (("lower", 0.0), ("upper", 0.0), ("platen", top)):
+            text.append(f"""
 [[walls]]
-name = "lower_{k}"
+name = "{part}_{k}"
 type = "mesh"
 material = "box"
-file = "{prefix}_lower.stl"
-translate = [0.0, {y0:.9g}, 0.0]
-
-[[walls]]
-name = "upper_{k}"
-type = "mesh"
-material = "box"
-file = "{prefix}_upper.stl"
-translate = [0.0, {y0:.9g}, 0.0]
-
-[[walls]]
-name = "platen_{k}"
-type = "mesh"
-material = "box"
-file = "{prefix}_platen.stl"
-translate = [0.0, {y0:.9g}, {top:.9g}]
+file = "{prefix}_{part}.stl"
+translate = [0.0, {y0:.9g}, {z0:.9g}]
 """)
     for k, y0 in zip(boxes, [i * (L + gap) for i in range(len(boxes))]):
         text.append(f"""
