@@ -205,8 +205,10 @@ json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const 
 // from the start of the shear stage, the sliding area A = L (B - d), sigma_n = Fn_platen / A and
 // tau = F_S / A with F_S = (Fx_upper - Fx_lower) / 2, the mean of the two halves' reactions along
 // the slide. Peak: the largest tau; residual: the mean tau from residual_from of slide on.
-// Mohr-Coulomb: phi = atan of the least-squares slope through the origin of tau against the
-// target sigma_n (cohesionless), and a fit tau = c + sigma tan(phi) with a cohesion intercept.
+// Mohr-Coulomb: phi = atan of the least-squares slope through the origin of tau against sigma_n
+// (cohesionless), and a fit tau = c + sigma tan(phi) with a cohesion intercept; sigma_n is the
+// measured one (eq 5) at the peak, and its mean over the residual window, so a lag of the servo
+// as the specimen dilates does not bias the angles.
 json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, const core::State& s,
                          const std::vector<std::vector<double>>& rows,
                          const std::vector<json>& fabric_events) {
@@ -221,7 +223,7 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
   json j;
   j["shear_stage"] = r.shear_stage;
   if (first == rows.size()) return j;
-  std::vector<double> sigma_target, peaks, residuals;
+  std::vector<double> sigma_target, sigma_peak, sigma_res, peaks, residuals;
   json boxes = json::array();
   for (const io::ReportConfig::ShearBox& box : r.boxes) {
     const int lo = wall_index(s, box.lower), up = wall_index(s, box.upper), pl = wall_index(s, box.platen);
@@ -248,36 +250,41 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
     std::size_t ipeak = 0;
     for (std::size_t i = 0; i < tau.size(); ++i)
       if (tau[i] > tau[ipeak]) ipeak = i;
-    double res = 0.0, sig_mean = 0.0;
+    double res = 0.0, sig_res = 0.0, sig_mean = 0.0;
     int n_res = 0;
     for (std::size_t i = 0; i < tau.size(); ++i) {
       sig_mean += sigma[i] / static_cast<double>(tau.size());
-      if (slide[i] >= r.residual_from * 1e3) res += tau[i], ++n_res;
+      if (slide[i] >= r.residual_from * 1e3) res += tau[i], sig_res += sigma[i], ++n_res;
     }
     const double target = shear.wall_servos.at(box.platen).target_stress * 1e-3;
     sigma_target.push_back(target);
     peaks.push_back(tau[ipeak]);
+    sigma_peak.push_back(sigma[ipeak]);
     residuals.push_back(n_res > 0 ? res / n_res : std::nan(""));
+    sigma_res.push_back(n_res > 0 ? sig_res / n_res : std::nan(""));
     boxes.push_back({{"lower", box.lower}, {"normal_stress_kPa", target},
                      {"mean_measured_normal_stress_kPa", sig_mean},
                      {"peak_shear_stress_kPa", tau[ipeak]}, {"slide_at_peak_mm", slide[ipeak]},
+                     {"normal_stress_at_peak_kPa", sigma[ipeak]},
+                     {"residual_normal_stress_kPa", number_or_null(sigma_res.back())},
                      {"residual_shear_stress_kPa", number_or_null(residuals.back())},
                      {"residual_points", n_res}, {"max_slide_mm", slide.back()},
                      {"curve_time", time}, {"curve_slide_mm", slide},
                      {"curve_normal_stress_kPa", sigma}, {"curve_shear_stress_kPa", tau}});
   }
   // Mohr-Coulomb fits over the boxes.
-  auto fit = [&](const std::vector<double>& t, json& out, const std::string& name) {
+  auto fit = [&](const std::vector<double>& sig, const std::vector<double>& t, json& out,
+                 const std::string& name) {
     double sxx = 0.0, sxy = 0.0, mx = 0.0, my = 0.0;
     const double n = static_cast<double>(t.size());
     for (std::size_t k = 0; k < t.size(); ++k) {
-      sxx += sigma_target[k] * sigma_target[k], sxy += sigma_target[k] * t[k];
-      mx += sigma_target[k] / n, my += t[k] / n;
+      sxx += sig[k] * sig[k], sxy += sig[k] * t[k];
+      mx += sig[k] / n, my += t[k] / n;
     }
     out["phi_" + name + "_deg"] = number_or_null(std::atan(sxy / sxx) * 180.0 / std::numbers::pi);
     double cxx = 0.0, cxy = 0.0;
     for (std::size_t k = 0; k < t.size(); ++k)
-      cxx += (sigma_target[k] - mx) * (sigma_target[k] - mx), cxy += (sigma_target[k] - mx) * (t[k] - my);
+      cxx += (sig[k] - mx) * (sig[k] - mx), cxy += (sig[k] - mx) * (t[k] - my);
     const double slope = t.size() >= 2 && cxx > 0.0 ? cxy / cxx : std::nan("");
     out["phi_" + name + "_fit_deg"] = number_or_null(std::atan(slope) * 180.0 / std::numbers::pi);
     out["cohesion_" + name + "_kPa"] = number_or_null(my - slope * mx);
@@ -286,8 +293,11 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
   j["peak_shear_stress_kPa"] = peaks;
   j["residual_shear_stress_kPa"] = json::array();
   for (double v : residuals) j["residual_shear_stress_kPa"].push_back(number_or_null(v));
-  fit(peaks, j, "peak");
-  fit(residuals, j, "residual");
+  j["normal_stress_at_peak_kPa"] = sigma_peak;
+  j["residual_normal_stress_kPa"] = json::array();
+  for (double v : sigma_res) j["residual_normal_stress_kPa"].push_back(number_or_null(v));
+  fit(sigma_peak, peaks, j, "peak");
+  fit(sigma_res, residuals, j, "residual");
   j["shear_velocity_m_per_s"] = shear.wall_velocities.at(r.boxes.front().lower).norm();
   j["fabric"] = fabric_events;
   j["boxes"] = boxes;

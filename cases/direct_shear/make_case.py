@@ -109,8 +109,10 @@ def config(kind, clumps):
     gap = 0.15 * scale        # between the boxes along y
     count = 342 if mini else 2740
     shear_mm = 20.0 if mini else 40.0
-    velocity = 0.1            # m/s, see REPORT.md (the laboratory: 0.1 mm/s)
-    ramp = 0.02
+    # m/s (the laboratory: 0.1 mm/s). REPORT.md: phi_peak stops changing at 0.025 m/s; the mini
+    # regression case shears 4x faster, which its checks allow.
+    velocity = 0.1 if mini else 0.025
+    ramp = 0.002 / velocity   # 1 mm of slide
     prefix = "mini" if mini else "full"
     box_meshes(prefix, B, L, H, top, flange)
     name = f"direct_shear_{kind}_{'clumps' if clumps else 'spheres'}"
