@@ -49,7 +49,8 @@ def main(argv):
         for key, sig, marker, phi in (("peak", "normal_stress_at_peak_kPa", "o", r["phi_peak_deg"]),
                                       ("residual", "residual_normal_stress_kPa", "s", r["phi_residual_deg"])):
             values = r[f"{key}_shear_stress_kPa"]
-            line, = ax.plot(r[sig], values, marker, label=f"{label} {key}: φ = {phi:.1f}°")
+            x = r.get(sig, r["normal_stress_kPa"])  # summaries before the measured sigma_n: the targets
+            line, = ax.plot(x, values, marker, label=f"{label} {key}: φ = {phi:.1f}°")
             ax.plot([0, top], [0, top * math.tan(math.radians(phi))], styles[k % 4], color=line.get_color(), lw=0.8)
     ax.plot(PAPER["normal"], PAPER["peak"], "k^", label=f"paper peak (φ ≈ {PAPER['phi_peak']:g}°)")
     ax.plot([0, top], [0, top * math.tan(math.radians(PAPER["phi_residual"]))], "k:", lw=0.8,
