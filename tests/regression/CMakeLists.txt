@@ -38,3 +38,9 @@ set_tests_properties(regression_direct_shear_mini PROPERTIES
   LABELS regression
   TIMEOUT 600
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# The calibration driver's search (cases/calibration/calibrate.py) against a stand-in model with
+# known answers: targets met within tolerance, exit 3 when unreachable, 2 on bad arguments.
+add_test(NAME regression_calibrate_search
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/check_calibrate.sh)
+set_tests_properties(regression_calibrate_search PROPERTIES LABELS regression TIMEOUT 120)
