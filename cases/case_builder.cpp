@@ -57,6 +57,7 @@ core::Wall make_wall(const io::WallConfig& w, const std::vector<core::Material>&
                            " is not closed (every edge must join exactly two consistently "
                            "oriented triangles); fix the mesh or set require_closed = false"));
     wall.mesh = std::move(mesh);
+    wall.one_sided = w.one_sided;
   }
   wall.mark_rebuild();
   return wall;

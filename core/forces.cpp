@@ -144,9 +144,11 @@ void compute_wall_forces(State& s) {
       next[k].h = best >= 0 ? old[best].h : ContactHistory{};
       if (best >= 0) used[best] = true;
       next[k].normal = t.normal;
-      // Tunnelling: the body's centre behind the wall surface (for a sphere: overlap > radius).
-      // A clump's pebble may overlap more, e.g. just after spheres were replaced by clumps.
-      if ((bd.x[b] - t.point).dot(t.normal) < 0.0)
+      // Tunnelling of a sphere: its centre behind the wall surface (overlap > radius). Not for
+      // clumps: a pebble of a clump may lie deep in a wall (just after spheres were replaced by
+      // clumps), and a clump straddling a convex edge of a mesh (a box rim meeting a flange) can
+      // touch it from a side its centre is not on.
+      if (bd.tmpl[b] == kSphereTemplate && (bd.x[b] - t.point).dot(t.normal) < 0.0)
         s.faults.raise("body ", bd.gid[b], " passed through wall '", wall.name,
                        "' (its centre is behind the wall); reduce the time step or the wall speed");
       const Vec3 xc = t.point + 0.5 * t.gap * t.normal;  // middle of the overlap

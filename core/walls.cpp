@@ -59,8 +59,21 @@ int mesh_touch(const Wall& w, std::span<const int> tris, const Vec3& c, double r
   const std::size_t cap = std::min(out.size(), found.size());
   const int n = resolve_mesh_contacts(*w.mesh, tris, c - w.origin, r,
                                       std::span<MeshContact>(found.data(), cap), reach);
-  for (int k = 0; k < n; ++k) out[k] = {found[k].point + w.origin, found[k].normal, found[k].gap};
-  return n;
+  int kept = 0;
+  for (int k = 0; k < n; ++k) {
+    MeshContact m = found[k];
+    if (w.one_sided) {
+      const Vec3& face = w.mesh->normals[m.feature.triangle];
+      if (m.normal.dot(face) < 0.0) {  // the centre is behind
+        if (m.feature.kind != kFaceFeature) continue;
+        m.gap = -(m.gap + r) - r;  // depth of the centre behind the face, plus the radius
+        m.normal = face;
+        if (m.gap >= reach) continue;
+      }
+    }
+    out[kept++] = {m.point + w.origin, m.normal, m.gap};
+  }
+  return kept;
 }
 
 }  // namespace

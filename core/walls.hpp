@@ -37,6 +37,10 @@ struct Wall {
   double axial_hi = std::numeric_limits<double>::infinity();   // relative to origin
   bool inside = true;           // cylinder: pebbles inside (true) or outside
   std::shared_ptr<const TriMesh> mesh;  // vertices in the mesh frame; world = mesh + origin
+  // Mesh: act only on the side its triangle normals point to. A pebble whose centre has gone
+  // behind a face (e.g. a clump just put in place of a sphere at a box wall) is pushed back to
+  // the front, by the depth of its centre plus its radius; behind an edge or a vertex nothing.
+  bool one_sided = false;
   Vec3 velocity = Vec3::Zero();
   double radial_velocity = 0.0;  // cylinder: d(radius)/dt
   Vec3 origin_at_rebuild = Vec3::Zero();

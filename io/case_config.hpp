@@ -33,6 +33,7 @@ struct WallConfig {
   std::string mesh_file;  // resolved path
   double mesh_scale = 1.0;
   bool require_closed = false;
+  bool one_sided = false;  // mesh: only the side the triangle normals point to
   core::Vec3 velocity = core::Vec3::Zero();
   double radial_velocity = 0.0;
   std::string where;  // FILE:LINE of the [[walls]] entry, for messages of the case builder

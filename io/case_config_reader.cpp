@@ -317,6 +317,7 @@ void read_walls(const TomlTable& top, CaseConfig& c) {
       t.require(w.mesh_scale > 0.0, "scale", "must be > 0 (mesh units to metres)");
       w.point = t.vec3("translate", core::Vec3::Zero());
       w.require_closed = t.boolean("require_closed", false);
+      w.one_sided = t.boolean("one_sided", false);
     } else {
       t.fail("type", "must be \"plane\", \"cylinder\" or \"mesh\"");
     }

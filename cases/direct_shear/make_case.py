@@ -10,7 +10,7 @@ stays, and a platen (a bounded plate) servo-controlled to the normal stress on t
 contact area L (B - d) (paper eqs 5-6). Each half has a flange at the shear plane, 60 mm long,
 outside the specimen (the lower half's behind x = 0, the upper half's beyond x = B): as the
 halves slide apart it closes the gap that opens, as the collars of a laboratory box do.
-Meshes are two-sided: the orientation of the triangles does not matter.
+The meshes are one-sided (`one_sided = true`), their normals pointing into the specimen.
 """
 import os
 
@@ -41,18 +41,20 @@ def write_stl(path, name, triangles):
 def box_meshes(prefix, B, L, H, top, flange):
     """Lower half, upper half and platen of one box at the origin (x along the slide)."""
     h = H / 2.0
-    lower = (rect([0, 0, 0], [B, 0, 0], [0, L, 0])            # floor
-             + rect([0, 0, 0], [0, L, 0], [0, 0, h])          # x = 0
-             + rect([B, 0, 0], [0, L, 0], [0, 0, h])          # x = B
-             + rect([0, 0, 0], [B, 0, 0], [0, 0, h])          # y = 0
-             + rect([0, L, 0], [B, 0, 0], [0, 0, h])          # y = L
-             + rect([-flange, 0, h], [flange, 0, 0], [0, L, 0]))  # flange behind x = 0
-    upper = (rect([0, 0, h], [0, L, 0], [0, 0, top - h])
-             + rect([B, 0, h], [0, L, 0], [0, 0, top - h])
-             + rect([0, 0, h], [B, 0, 0], [0, 0, top - h])
-             + rect([0, L, h], [B, 0, 0], [0, 0, top - h])
-             + rect([B, 0, h], [flange, 0, 0], [0, L, 0]))    # flange beyond x = B
-    platen = rect([0, 0, 0], [B, 0, 0], [0, L, 0])
+    # Normals (e1 x e2) point into the specimen: the walls are one-sided (a clump put in place of
+    # a sphere at a wall may poke a pebble centre through it; it is pushed back, not out).
+    lower = (rect([0, 0, 0], [B, 0, 0], [0, L, 0])            # floor, +z
+             + rect([0, 0, 0], [0, L, 0], [0, 0, h])          # x = 0, +x
+             + rect([B, 0, 0], [0, 0, h], [0, L, 0])          # x = B, -x
+             + rect([0, 0, 0], [0, 0, h], [B, 0, 0])          # y = 0, +y
+             + rect([0, L, 0], [B, 0, 0], [0, 0, h])          # y = L, -y
+             + rect([-flange, 0, h], [flange, 0, 0], [0, L, 0]))  # flange behind x = 0, +z
+    upper = (rect([0, 0, h], [0, L, 0], [0, 0, top - h])      # +x
+             + rect([B, 0, h], [0, 0, top - h], [0, L, 0])    # -x
+             + rect([0, 0, h], [0, 0, top - h], [B, 0, 0])    # +y
+             + rect([0, L, h], [B, 0, 0], [0, 0, top - h])    # -y
+             + rect([B, 0, h], [0, L, 0], [flange, 0, 0]))    # flange beyond x = B, -z
+    platen = rect([0, 0, 0], [0, L, 0], [B, 0, 0])            # -z
     write_stl(f"{HERE}/{prefix}_lower.stl", "lower", lower)
     write_stl(f"{HERE}/{prefix}_upper.stl", "upper", upper)
     write_stl(f"{HERE}/{prefix}_platen.stl", "platen", platen)
@@ -155,6 +157,7 @@ name = "{part}_{k}"
 type = "mesh"
 material = "box"
 file = "{prefix}_{part}.stl"
+one_sided = true
 translate = [0.0, {y0:.9g}, {z0:.9g}]
 """)
     for k, y0 in zip(boxes, [i * (L + gap) for i in range(len(boxes))]):

@@ -10,7 +10,7 @@ import json
 import math
 import sys
 
-REFERENCE_PHI_PEAK = 37.7   # deg, mini_spheres.toml, recorded 2026-12-14 (REPORT.md)
+REFERENCE_PHI_PEAK = 39.5   # deg, mini_spheres.toml (one-sided boxes), recorded 2026-12-14
 PHI_BAND = 4.0              # deg
 
 failures = []

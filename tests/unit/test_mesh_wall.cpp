@@ -199,3 +199,45 @@ TEST_CASE(
     CHECK(s.state.bodies.w[0].norm() < 1e-9 * v.norm() / r);
   }
 }
+
+// A one-sided mesh (core::Wall::one_sided): a dumbbell clump standing on a plate (normal +z)
+// with the centre of its lower pebble a little behind the plate (as after a sphere was replaced
+// by a clump at a wall) is pushed back to the front with kn (depth + r); a two-sided plate pulls
+// that pebble on through. In front both agree; a pebble centre deeper than r behind is not
+// touched. (A sphere whose centre is behind a wall has tunnelled: a fault, test_wall_contact.)
+TEST_CASE("a one-sided mesh plate pushes a clump pebble whose centre is behind it to the front",
+          "[unit][mesh][wall]") {
+  const double r = 0.005, a = 0.01;
+  auto force_z = [&](bool one_sided, double lower_pebble_z) {
+    Scenario s(dem::testing::test_material(318e6, 1.5, 0.0));
+    dem::core::ClumpTemplate t;
+    t.name = "dumbbell";
+    t.pebble_pos = {Vec3(0, 0, -a), Vec3(0, 0, a)};
+    t.pebble_radius = {r, r};
+    t.volume = 2.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    t.inertia = Vec3(1e-6, 1e-6, 1e-7);
+    t.bounding_radius = a + r;
+    s.add_clump(s.add_template(t), Vec3(0.001, 0.002, lower_pebble_z + a), 1.0);
+    s.add_mesh_wall(square_plate(0.05), "plate");
+    s.state.walls[0].one_sided = one_sided;
+    s.state.gravity = Vec3::Zero();
+    s.set_dt(1e-7);
+    s.start();
+    s.step(1);
+    return s.state.bodies.f[0].z();
+  };
+  const double kn = dem::core::linear_kn_wall(318e6, r), depth = 0.002;
+  CHECK(force_z(true, -depth) == Approx(kn * (depth + r)).epsilon(1e-3));
+  CHECK(force_z(false, -depth) == Approx(-kn * (r - depth)).epsilon(1e-3));  // on through
+  CHECK(force_z(true, 0.8 * r) == force_z(false, 0.8 * r));                  // in front: the same
+  CHECK(force_z(true, 0.8 * r) == Approx(kn * 0.2 * r).epsilon(1e-3));
+  CHECK(force_z(true, -1.5 * r) == 0.0);  // deeper than r behind: out of reach
+  // A sphere whose centre is behind the plate has tunnelled: the run stops with a fault.
+  Scenario s(dem::testing::test_material(318e6, 1.5, 0.0));
+  s.add_sphere(Vec3(0.001, 0.002, -depth), r);
+  s.add_mesh_wall(square_plate(0.05), "plate");
+  s.state.walls[0].one_sided = true;
+  s.set_dt(1e-7);
+  s.start();
+  CHECK_THROWS_WITH(s.step(1), Catch::Contains("body 1 passed through wall 'plate'"));
+}
