@@ -20,6 +20,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 PAPER = {"normal": [25, 50, 75], "peak": [36, 67, 102], "phi_peak": 53.0, "phi_residual": 36.0}
 
 
+def finish(fig, ax, xlabel, ylabel, title, path):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+
+
 def main(argv):
     if len(argv) < 3:
         sys.exit(__doc__)
@@ -35,13 +45,8 @@ def main(argv):
         for box in r["boxes"]:
             ax.plot(box["curve_slide_mm"], box["curve_shear_stress_kPa"], styles[k % 4], lw=1.0,
                     label=f"{label}, σn = {box['normal_stress_kPa']:g} kPa")
-    ax.set_xlabel("shear displacement (mm)")
-    ax.set_ylabel("shear stress τ (kPa)")
-    ax.set_title("Direct shear (paper Fig 6)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(f"{prefix}_fig6.png", dpi=130)
+    finish(fig, ax, "shear displacement (mm)", "shear stress τ (kPa)", "Direct shear (paper Fig 6)",
+           f"{prefix}_fig6.png")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     top = max(max(r["normal_stress_kPa"]) for _, r in runs) * 1.1
@@ -57,13 +62,8 @@ def main(argv):
             label=f"paper residual φ ≈ {PAPER['phi_residual']:g}°")
     ax.set_xlim(0, top)
     ax.set_ylim(0, None)
-    ax.set_xlabel("normal stress σn (kPa)")
-    ax.set_ylabel("shear stress τ (kPa)")
-    ax.set_title("Mohr-Coulomb envelopes (paper Fig 7)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(f"{prefix}_fig7.png", dpi=130)
+    finish(fig, ax, "normal stress σn (kPa)", "shear stress τ (kPa)", "Mohr-Coulomb envelopes (paper Fig 7)",
+           f"{prefix}_fig7.png")
 
 
 if __name__ == "__main__":
