@@ -78,6 +78,10 @@ triaxial_report_not_cyl   | 2 | check @C@/../../../cases/triaxial/mini.toml --se
 triaxial_unload_first     | 2 | check @C@/../../../cases/triaxial/mini.toml --set report.unload_stage="pour" | key 'report.unload_stage' = 'pour' ;; must come after load_stage
 triaxial_no_such_stage    | 2 | check @C@/../../../cases/triaxial/mini.toml --set report.load_stage="press" | key 'report.load_stage' = 'press' ;; names no [[stages]] entry
 inside_wall_plane         | 2 | check @C@/../../../cases/triaxial/mini.toml --set bodies.0.inside_wall="top" | key 'bodies[0].inside_wall' = 'top' ;; must name a cylinder wall with side = "inside"
+shear_no_such_stage       | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.shear_stage="slide" | key 'report.shear_stage' = 'slide' ;; names no [[stages]] entry
+shear_fabric_not_sorted   | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.fabric_at_mm=[5.0,0.0] | key 'report.fabric_at_mm' ;; increasing list of slides
+shear_push_zero           | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.platen_25.servo.push_direction=[0.0,0.0,0.0] | key 'stages[3].walls.platen_25.servo.push_direction' ;; must be a non-zero vector
+shear_ramp_negative       | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.lower_25.ramp_time=-1.0 | key 'stages[3].walls.lower_25.ramp_time' = -1.0 ;; must be > 0 (s)
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
