@@ -43,8 +43,9 @@ sig = r["normal_stress_at_peak_kPa"]
 check(math.isclose(math.degrees(math.atan(sum(a * b for a, b in zip(sig, peaks)) / sum(a * a for a in sig))),
                    r["phi_peak_deg"]),
       "phi_peak is the least-squares angle through the origin of the peaks against sigma_n there")
-check(all(abs(a / b - 1.0) < 0.2 for a, b in zip(sig, r["normal_stress_kPa"])),
-      f"sigma_n at the peaks {', '.join(f'{x:.1f}' for x in sig)} kPa near the targets")
+# The proportional servo lags while the specimen dilates: a few kPa at this fast (0.1 m/s) rate.
+check(all(abs(a - b) < 8.0 for a, b in zip(sig, r["normal_stress_kPa"])),
+      f"sigma_n at the peaks {', '.join(f'{x:.1f}' for x in sig)} kPa within 8 kPa of the targets")
 fab = s["fabric"]
 check([f["at_mm"] for f in fab] == [0.0, 5.0, 20.0], "fabric at 0, 5 and 20 mm")
 check(all(f["contacts"] > 50 for f in fab), f"fabric zones hold {[f['contacts'] for f in fab]} contacts")
