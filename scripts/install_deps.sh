@@ -4,7 +4,7 @@
 # Usage: scripts/install_deps.sh [--peers] [--paraview] [--plots] [--slurm]
 #   --peers     also the peer codes for the benchmarks (LAMMPS, LIGGGHTS, YADE)
 #   --paraview  also ParaView (pvpython) for the snapshot reader test and the pictures
-#   --plots     also matplotlib for the case plots (cases/geogrid_tensile/run.sh)
+#   --plots     also matplotlib for the case plots (cases/*/plot_*.py, docs/tools/plot_*.py; the regression tests run them)
 #   --slurm     also Slurm and munge for the job-chain test (cluster/test_chain.sh)
 set -euo pipefail
 packages=(build-essential cmake openmpi-bin libopenmpi-dev libeigen3-dev libhdf5-openmpi-dev

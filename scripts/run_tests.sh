@@ -4,7 +4,7 @@
 # runs (.ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install_deps.sh --paraview --slurm
+scripts/install_deps.sh --paraview --slurm --plots  # matplotlib: the cases' plots run in the regression tests
 scripts/build.sh
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
