@@ -10,7 +10,8 @@ ReportRowLayout report_row_layout(const core::State& s, const std::vector<Select
 }
 
 std::vector<double> report_row(const core::State& s, const std::vector<Selection>& selections,
-                               int stage, core::Collectives& col) {
+                               int stage, core::Collectives& col,
+                               const std::vector<SelectionMeasure>* measures) {
   const ReportRowLayout layout = report_row_layout(s, selections);
   std::vector<double> row(layout.width(), 0.0);
   row[ReportRowLayout::kTime] = s.time;
@@ -20,7 +21,8 @@ std::vector<double> report_row(const core::State& s, const std::vector<Selection
     volume.add(s.bodies.mass[b] / s.materials[s.bodies.material[b]].density);
   col.sum_exact(std::span<core::ExactSum>(&volume, 1));
   row[ReportRowLayout::kSolidVolume] = volume.value();
-  const std::vector<SelectionMeasure> sm = measure_selections(s, selections, col);
+  const std::vector<SelectionMeasure> sm =
+      measures ? *measures : measure_selections(s, selections, col);
   for (int k = 0; k < layout.selections; ++k)
     for (int c = 0; c < 3; ++c) {
       row[layout.selection(k, ReportRowLayout::kForce + c)] = sm[k].force[c];

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cases/case_builder.hpp"
+#include "cases/selections.hpp"
 #include "core/interfaces.hpp"
 
 namespace dem::cases {
@@ -25,8 +26,10 @@ struct ReportRowLayout {
 
 ReportRowLayout report_row_layout(const core::State& state, const std::vector<Selection>& selections);
 // A collective (exact reductions): every rank gets the same row. The wall reactions must be
-// reduced already (core::reduce_wall_reactions).
+// reduced already (core::reduce_wall_reactions); measures: the selections' (measure_selections),
+// when the caller has them this step, else they are measured here.
 std::vector<double> report_row(const core::State& state, const std::vector<Selection>& selections,
-                               int stage, core::Collectives& collectives);
+                               int stage, core::Collectives& collectives,
+                               const std::vector<SelectionMeasure>* measures = nullptr);
 
 }  // namespace dem::cases

@@ -49,6 +49,20 @@ double slope(const std::vector<double>& x, const std::vector<double>& y, std::si
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// The reference point of wall w in a report row.
+core::Vec3 wall_origin(const ReportRowLayout& L, const std::vector<double>& row, int w) {
+  return core::Vec3(row[L.wall(w, ReportRowLayout::kOrigin)], row[L.wall(w, ReportRowLayout::kOrigin + 1)],
+                    row[L.wall(w, ReportRowLayout::kOrigin + 2)]);
+}
+
+// The row a test measures from: the last one before the stage (a stage's end always has a row);
+// rows.size() if the stage never began.
+std::size_t reference_row(const std::vector<std::vector<double>>& rows, int stage) {
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i][ReportRowLayout::kStage] >= stage) return i == 0 ? 0 : i - 1;
+  return rows.size();
+}
+
 json tensile_report(const io::ReportConfig& r, const ReportRowLayout& L,
                     const std::vector<Selection>& selections,
                     const std::vector<std::vector<double>>& rows) {
@@ -114,18 +128,7 @@ json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const 
   const int top = wall_index(s, r.top), bottom = wall_index(s, r.bottom);
   const int cyl = wall_index(s, r.cylinder);
   const core::Vec3 axis = s.walls[cyl].normal;
-  auto origin = [&](const std::vector<double>& row, int w) {
-    return core::Vec3(row[L.wall(w, ReportRowLayout::kOrigin)],
-                      row[L.wall(w, ReportRowLayout::kOrigin + 1)],
-                      row[L.wall(w, ReportRowLayout::kOrigin + 2)]);
-  };
-  // The reference: the last row before loading (a stage's end always has a row).
-  std::size_t first = rows.size();
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i][ReportRowLayout::kStage] >= r.load_stage) {
-      first = i == 0 ? 0 : i - 1;
-      break;
-    }
+  const std::size_t first = reference_row(rows, r.load_stage);
   json j;
   j["load_stage"] = r.load_stage;  // stage indices, as curve_stage
   j["unload_stage"] = r.unload_stage;
@@ -136,7 +139,7 @@ json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const 
   double h0 = 0.0, r0 = 0.0;
   for (std::size_t i = first; i < rows.size(); ++i) {
     const auto& row = rows[i];
-    const double h = std::abs((origin(row, top) - origin(row, bottom)).dot(axis));
+    const double h = std::abs((wall_origin(L, row, top) - wall_origin(L, row, bottom)).dot(axis));
     const double radius = row[L.wall(cyl, ReportRowLayout::kRadius)];
     if (i == first) h0 = h, r0 = radius;
     const double area = std::numbers::pi * radius * radius;
@@ -214,12 +217,7 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
                          const std::vector<json>& fabric_events) {
   const io::ReportConfig& r = c.report;
   const io::StageConfig& shear = c.stages[r.shear_stage];
-  std::size_t first = rows.size();
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i][ReportRowLayout::kStage] >= r.shear_stage) {
-      first = i == 0 ? 0 : i - 1;
-      break;
-    }
+  const std::size_t first = reference_row(rows, r.shear_stage);
   json j;
   j["shear_stage"] = r.shear_stage;
   if (first == rows.size()) return j;
@@ -229,15 +227,11 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
     const int lo = wall_index(s, box.lower), up = wall_index(s, box.upper), pl = wall_index(s, box.platen);
     const core::Vec3 dir = shear.wall_velocities.at(box.lower).normalized();
     auto at = [&](const std::vector<double>& row, int w, int v) { return row[L.wall(w, v)]; };
-    auto origin = [&](const std::vector<double>& row, int w) {
-      return core::Vec3(at(row, w, ReportRowLayout::kOrigin), at(row, w, ReportRowLayout::kOrigin + 1),
-                        at(row, w, ReportRowLayout::kOrigin + 2));
-    };
-    const core::Vec3 start = origin(rows[first], lo);
+    const core::Vec3 start = wall_origin(L, rows[first], lo);
     std::vector<double> slide, sigma, tau, time;
     for (std::size_t i = first; i < rows.size(); ++i) {
       const auto& row = rows[i];
-      const double d = (origin(row, lo) - start).dot(dir);
+      const double d = (wall_origin(L, row, lo) - start).dot(dir);
       const double area = r.length * (r.width_along - d);
       core::Vec3 f_lo, f_up;
       for (int k = 0; k < 3; ++k)

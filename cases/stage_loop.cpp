@@ -114,16 +114,18 @@ void record_fabric(RunContext& run, const FabricWatch& f) {
 
 // A row of the reports' series (only when the case has a report); the wall reactions of this
 // step are reduced already. Not twice for one step (a stage's end may fall on a series row).
-void record_report_row(RunContext& run, std::size_t stage) {
+void record_report_row(RunContext& run, std::size_t stage,
+                       const std::vector<SelectionMeasure>* measures = nullptr) {
   if (run.config.report.kind.empty()) return;
   if (!run.report_rows.empty() && run.report_rows.back()[ReportRowLayout::kTime] == run.state.time &&
       run.report_rows.back()[ReportRowLayout::kStage] == static_cast<double>(stage))
     return;
   run.report_rows.push_back(report_row(run.state, run.selections, static_cast<int>(stage),
-                                       run.collectives));
+                                       run.collectives, measures));
 }
 
-void write_series_row(RunContext& run, const core::Measures& m) {
+void write_series_row(RunContext& run, const core::Measures& m,
+                      const std::vector<SelectionMeasure>& selections) {
   const core::State& s = run.state;
   std::vector<double> row{static_cast<double>(s.step), s.time, s.dt, m.kinetic_energy,
                           m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
@@ -135,7 +137,7 @@ void write_series_row(RunContext& run, const core::Measures& m) {
     for (int c = 0; c < 3; ++c) row.push_back(w.origin[c]);
     if (w.kind == core::WallKind::kCylinder) row.push_back(w.radius);
   }
-  for (const SelectionMeasure& sm : measure_selections(s, run.selections, run.collectives))
+  for (const SelectionMeasure& sm : selections)
     for (const core::Vec3* v : {&sm.force, &sm.mean_x})
       for (int c = 0; c < 3; ++c) row.push_back((*v)[c]);
   run.series.row(row);
@@ -206,8 +208,10 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       ratio = m.unbalanced_ratio;
       if (series_due) {
         core::reduce_wall_reactions(s, run.collectives);  // this step's slot forces are still held
-        write_series_row(run, m);
-        record_report_row(run, index);
+        // Measured once for both (an exact reduction).
+        const std::vector<SelectionMeasure> sm = measure_selections(s, run.selections, run.collectives);
+        write_series_row(run, m, sm);
+        record_report_row(run, index, &sm);
       }
       if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
