@@ -27,6 +27,7 @@ core::Wall make_wall(const io::WallConfig& w, const std::vector<core::Material>&
   wall.origin = w.point;
   wall.normal = w.normal;
   wall.velocity = w.velocity;
+  wall.active = w.active;
   if (w.type == "plane") {
     wall.kind = core::WallKind::kPlane;
   } else if (w.type == "cylinder") {
@@ -132,7 +133,7 @@ void add_molecule_clumps(core::State& s, const io::BodyGroupConfig& g, int tmpl,
       throw InputError(str(g.where, ": ", g.file, ": molecule ", mol, " is not a rigid copy of template '",
                            t.name, "' (pebble misfit ", fit.residual, " m; atoms must follow the "
                            "template's pebble order)"));
-    const core::BodyMass m = core::body_mass(t, s.materials[mat].density, scale);
+    const core::BodyMass m = core::body_mass(t, s.materials[mat].inertial_density(), scale);
     const std::size_t b = s.bodies.append(next_gid++, fit.x, m.mass, m.inertia, scale, tmpl, mat);
     s.bodies.q[b] = fit.q;
     s.bodies.v[b] = v;
@@ -194,13 +195,90 @@ void bond_touching(core::State& s, int model, double gap, core::Gid first, core:
 
 }  // namespace
 
-core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* reports,
-                        std::vector<Selection>* selections) {
+bool wall_active_in_stage(const io::CaseConfig& c, std::size_t stage, std::size_t wall) {
+  bool active = c.walls[wall].active;
+  for (std::size_t k = 0; k <= stage && k < c.stages.size(); ++k)
+    if (const auto it = c.stages[k].wall_active.find(c.walls[wall].name); it != c.stages[k].wall_active.end())
+      active = it->second;
+  return active;
+}
+
+namespace {
+
+// Moves the bodies of groups inserted later (and their bonds) out of the state. Bodies are in
+// gid order here (gid = index + 1), so a group is the index range [first - 1, last - 1).
+std::vector<PendingGroup> hold_back_groups(core::State& s, const io::CaseConfig& c,
+                                           const std::vector<std::pair<core::Gid, core::Gid>>& gids) {
+  std::vector<PendingGroup> out;
+  std::vector<std::size_t> keep;
+  std::vector<int> group_of(s.bodies.size(), -1);
+  for (std::size_t k = 0; k < c.bodies.size(); ++k) {
+    if (c.bodies[k].insert_stage < 0) continue;
+    for (core::Gid g = gids[k].first; g < gids[k].second; ++g) group_of[g - 1] = static_cast<int>(out.size());
+    out.push_back({c.bodies[k].insert_stage, {}, {}});
+  }
+  if (out.empty()) return out;
+  std::vector<std::vector<std::size_t>> taken(out.size());
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    (group_of[b] < 0 ? keep : taken[group_of[b]]).push_back(b);
+  for (std::size_t p = 0; p < out.size(); ++p) {
+    core::BodyStore copy = s.bodies;
+    copy.permute(taken[p]);
+    copy.n_owned = copy.size();
+    out[p].bodies = std::move(copy);
+  }
+  s.bodies.permute(keep);
+  std::vector<core::Bond> kept;
+  for (const core::Bond& bond : s.bonds.bonds) {
+    const int p = group_of[(bond.key1 >> 16) - 1];
+    const int q = group_of[(bond.key2 >> 16) - 1];
+    if (p >= 0 && q >= 0 && p != q)
+      throw InputError(str(c.file, ": a bond joins bodies of two groups inserted at different stages"));
+    if (p < 0 && q < 0) kept.push_back(bond);
+    else out[p >= 0 ? p : q].bonds.push_back(bond);
+  }
+  s.bonds.bonds = std::move(kept);
+  return out;
+}
+
+}  // namespace
+
+void insert_group(core::State& s, const PendingGroup& group, bool root) {
+  // The histories go through the rebuild as those of migrating bodies do (core::rebuild).
+  if (!s.pairs.first.empty()) {
+    s.carried_histories = core::save_histories(s.pairs, s.pebbles);
+    s.carried_wall_histories = core::save_wall_histories(s.wall_contacts, s.pebbles);
+  }
+  s.pairs = core::PairList{};
+  s.wall_contacts = core::WallContactList{};
+  core::BodyStore& bd = s.bodies;
+  bd.resize(bd.n_owned);  // ghosts are made again by the rebuild
+  if (root) {
+    const core::BodyStore& in = group.bodies;
+    const std::size_t n0 = bd.size();
+    bd.resize(n0 + in.size());
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const std::size_t b = n0 + k;
+      bd.gid[b] = in.gid[k], bd.x[b] = in.x[k], bd.q[b] = in.q[k], bd.v[b] = in.v[k];
+      bd.w[b] = in.w[k], bd.angmom[b] = in.angmom[k], bd.mass[b] = in.mass[k];
+      bd.inertia[b] = in.inertia[k], bd.scale[b] = in.scale[k], bd.tmpl[b] = in.tmpl[k];
+      bd.material[b] = in.material[k], bd.dof[b] = in.dof[k];
+    }
+  }
+  bd.n_owned = bd.size();
+  s.bonds.bonds.insert(s.bonds.bonds.end(), group.bonds.begin(), group.bonds.end());
+  core::layout_pebbles(s.pebbles, bd, s.templates);
+  core::update_pebble_positions(s.pebbles, bd, s.templates, 0, bd.size());
+  s.pebble_x_rebuild.assign(s.pebbles.x.begin(), s.pebbles.x.begin() + s.pebbles.n_owned);
+  s.force_rebuild = true;
+}
+
+core::State build_state(const io::CaseConfig& c, BuildOutputs* outputs) {
   core::State s;
   for (const io::TemplateConfig& tc : c.templates) {
     TemplateReport report;
     s.templates.push_back(build_template(tc, &report));
-    if (reports) reports->push_back(report);
+    if (outputs) outputs->templates.push_back(report);
   }
   s.materials = c.materials;
   s.pair_overrides = c.pairs;
@@ -231,7 +309,7 @@ core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* re
     } else {
       seeds = generate(g, &velocities);
     }
-    const double rho = s.materials[mat].density;
+    const double rho = s.materials[mat].inertial_density();
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const double r = seeds[k].r;
       const double mass = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -279,7 +357,8 @@ core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* re
   }
   core::sort_unique_bonds(s.bonds.bonds);
   s.bodies.n_owned = s.bodies.size();
-  if (selections) {
+  if (outputs) {
+    std::vector<Selection>* selections = &outputs->selections;
     for (const io::SelectionConfig& sc : c.selections) {
       Selection sel{sc.name, {}};
       for (std::size_t b = 0; b < s.bodies.size(); ++b) {
@@ -300,9 +379,20 @@ core::State build_state(const io::CaseConfig& c, std::vector<TemplateReport>* re
       selections->push_back(std::move(sel));
     }
   }
+  std::vector<PendingGroup> pending = hold_back_groups(s, c, group_gids);
+  s.bodies.n_owned = s.bodies.size();
+  if (s.bodies.size() == 0 && std::none_of(pending.begin(), pending.end(),
+                                           [](const PendingGroup& g) { return g.stage == 0; }))
+    throw InputError(str(c.file, ": no body is in the run as the first stage begins (every [[bodies]] "
+                         "group has insert_at_stage after it)"));
+  if (outputs) {
+    outputs->group_gids = group_gids;
+    outputs->pending = std::move(pending);
+  }
+  // Bodies inserted later are the config's care: they enter where the stages have made room.
   for (std::size_t b = 0; b < s.bodies.size(); ++b)
     for (const core::Wall& w : s.walls)
-      if (w.kind == core::WallKind::kPlane &&
+      if (w.kind == core::WallKind::kPlane && w.active &&
           (s.bodies.x[b] - w.origin).dot(w.normal) < 0.0)
         throw InputError(str(c.file, ": body ", s.bodies.gid[b], " at (", s.bodies.x[b].transpose(),
                              ") starts behind plane wall '", w.name,

@@ -23,9 +23,31 @@ struct Selection {
   bool contains(core::Gid g) const { return std::binary_search(gids.begin(), gids.end(), g); }
 };
 
-core::State build_state(const io::CaseConfig& config,
-                        std::vector<TemplateReport>* template_reports = nullptr,
-                        std::vector<Selection>* selections = nullptr);
+// A [[bodies]] group that enters the run as a stage begins (insert_at_stage): its bodies and
+// bonds, generated with the others (so gids and selections do not depend on when), held back.
+struct PendingGroup {
+  int stage = -1;
+  core::BodyStore bodies;
+  std::vector<core::Bond> bonds;
+};
+
+// What the builder reports besides the state (each optional).
+struct BuildOutputs {
+  std::vector<TemplateReport> templates;
+  std::vector<Selection> selections;
+  std::vector<PendingGroup> pending;
+  std::vector<std::pair<core::Gid, core::Gid>> group_gids;  // [first, last) per [[bodies]] group
+};
+
+// Groups with insert_at_stage are moved out of the state into out.pending.
+core::State build_state(const io::CaseConfig& config, BuildOutputs* out = nullptr);
+// Puts a held-back group into the run as its stage begins: its bodies on rank 0 (the next
+// rebuild migrates them to their owners), its bonds on every rank (each keeps those of its
+// bodies). Contact histories are kept; the lists are rebuilt at the next step.
+void insert_group(core::State& state, const PendingGroup& group, bool root);
+// Whether wall w is active during stage k: the last of stages 0..k that switches it, else its
+// [[walls]] value (so a restart in any stage finds it without a checkpoint).
+bool wall_active_in_stage(const io::CaseConfig& config, std::size_t stage, std::size_t wall);
 // The template id of a replacement and its match rule (the name was checked by the reader).
 int template_id(const core::State& state, const std::string& name);
 core::ClumpMatch clump_match(const io::ClumpReplacement& r);

@@ -18,7 +18,7 @@ std::vector<double> report_row(const core::State& s, const std::vector<Selection
   row[ReportRowLayout::kStage] = stage;
   core::ExactSum volume;
   for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
-    volume.add(s.bodies.mass[b] / s.materials[s.bodies.material[b]].density);
+    volume.add(s.bodies.mass[b] / s.materials[s.bodies.material[b]].inertial_density());
   col.sum_exact(std::span<core::ExactSum>(&volume, 1));
   row[ReportRowLayout::kSolidVolume] = volume.value();
   const std::vector<SelectionMeasure> sm =

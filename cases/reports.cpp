@@ -4,6 +4,8 @@
 #include <fstream>
 #include <numbers>
 
+#include "cases/footing_report.hpp"
+#include "cases/report_helpers.hpp"
 #include "cases/report_rows.hpp"
 
 namespace dem::cases {
@@ -24,16 +26,6 @@ int wall_index(const core::State& s, const std::string& name) {
   throw core::InvariantError(core::str("no wall '", name, "'"));
 }
 
-// Force where the curve first reaches strain e (linear interpolation); NaN if it never does.
-double force_at(const std::vector<double>& strain, const std::vector<double>& force, double e) {
-  for (std::size_t i = 1; i < strain.size(); ++i)
-    if (strain[i] >= e && strain[i - 1] < e) {
-      const double u = (e - strain[i - 1]) / (strain[i] - strain[i - 1]);
-      return force[i - 1] + u * (force[i] - force[i - 1]);
-    }
-  return std::nan("");
-}
-
 // Least-squares slope of y on x over [first, last); NaN for fewer than 2 distinct points.
 double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
              std::size_t last) {
@@ -45,22 +37,6 @@ double slope(const std::vector<double>& x, const std::vector<double>& y, std::si
   for (std::size_t i = first; i < last; ++i)
     sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
   return last - first >= 2 && sxx > 0.0 ? sxy / sxx : std::nan("");
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// The reference point of wall w in a report row.
-core::Vec3 wall_origin(const ReportRowLayout& L, const std::vector<double>& row, int w) {
-  return core::Vec3(row[L.wall(w, ReportRowLayout::kOrigin)], row[L.wall(w, ReportRowLayout::kOrigin + 1)],
-                    row[L.wall(w, ReportRowLayout::kOrigin + 2)]);
-}
-
-// The row a test measures from: the last one before the stage (a stage's end always has a row);
-// rows.size() if the stage never began.
-std::size_t reference_row(const std::vector<std::vector<double>>& rows, int stage) {
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i][ReportRowLayout::kStage] >= stage) return i == 0 ? 0 : i - 1;
-  return rows.size();
 }
 
 json tensile_report(const io::ReportConfig& r, const ReportRowLayout& L,
@@ -322,7 +298,8 @@ void write_curve_csv(const std::filesystem::path& out, const json& report,
 
 json make_report(const io::CaseConfig& c, const std::vector<Selection>& selections,
                  const core::State& state, const std::vector<std::vector<double>>& rows,
-                 const std::vector<json>& fabric_events) {
+                 const std::vector<json>& fabric_events, const std::vector<double>& footing_reference,
+                 const FootingEnd* footing_end) {
   const io::ReportConfig& r = c.report;
   const ReportRowLayout layout = report_row_layout(state, selections);
   json j;
@@ -332,6 +309,8 @@ json make_report(const io::CaseConfig& c, const std::vector<Selection>& selectio
   else if (r.kind == "cantilever") j.update(cantilever_report(r, layout, selections, rows));
   else if (r.kind == "triaxial") j.update(triaxial_report(r, layout, state, rows));
   else if (r.kind == "direct_shear") j.update(direct_shear_report(c, layout, state, rows, fabric_events));
+  else if (r.kind == "footing" && footing_end)
+    j.update(footing_report(c, layout, state, selections, rows, footing_reference, *footing_end));
   return j;
 }
 
@@ -343,6 +322,8 @@ void write_report_curve(const std::filesystem::path& out, const json& report) {
     write_curve_csv(out, report, {"time", "stage", "axial_strain", "radial_strain",
                                   "volumetric_strain", "axial_stress_kPa", "radial_stress_kPa",
                                   "deviator_kPa", "porosity"});
+  else if (kind == "footing")
+    write_footing_curve(out, report);
 }
 void add_bond_summary(json& summary, const core::State& s, core::Collectives& col) {
   std::int64_t intact = 0, tension = 0, shear = 0;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cases/case_builder.hpp"
+#include "cases/footing_report.hpp"
 #include "core/interfaces.hpp"
 
 namespace dem::cases {
@@ -23,7 +24,9 @@ namespace dem::cases {
 // rows: the reports' series (cases/report_rows.hpp) of this state's selections and walls.
 nlohmann::json make_report(const io::CaseConfig& config, const std::vector<Selection>& selections,
                            const core::State& state, const std::vector<std::vector<double>>& rows,
-                           const std::vector<nlohmann::json>& fabric_events = {});
+                           const std::vector<nlohmann::json>& fabric_events = {},
+                           const std::vector<double>& footing_reference = {},
+                           const FootingEnd* footing_end = nullptr);
 // report_curve.csv: tensile (strain, force_kN_per_m), triaxial (time, stage, strains, stresses,
 // porosity); nothing for other kinds.
 void write_report_curve(const std::filesystem::path& out, const nlohmann::json& report);

@@ -31,7 +31,8 @@ namespace {
 // One rank: no halo traffic at all. More: blocks partitioned by METIS, ghosts and migration.
 // The ghost reach must hold for the whole run: spheres a stage will replace by clumps count with
 // the bounding radius they will have.
-double planned_reach(const io::CaseConfig& c, const core::State& s, core::Collectives& col) {
+double planned_reach(const io::CaseConfig& c, const core::State& s,
+                     const std::vector<PendingGroup>& pending, core::Collectives& col) {
   double growth = 0.0;  // bounding radius of the replacing clump per unit sphere radius
   for (const io::StageConfig& stage : c.stages) {
     if (stage.replace.template_name.empty()) continue;
@@ -39,19 +40,32 @@ double planned_reach(const io::CaseConfig& c, const core::State& s, core::Collec
     growth = std::max(growth, core::replacement_scale(t, clump_match(stage.replace), 1.0) *
                                   t.bounding_radius);
   }
-  double r_max = 0.0;
+  double r_max = 0.0, bound_later = 0.0;  // spheres to be replaced; bodies inserted later
   for (std::size_t b = 0; b < s.bodies.size(); ++b)
     if (s.bodies.tmpl[b] == core::kSphereTemplate) r_max = std::max(r_max, s.bodies.scale[b]);
-  return std::max(par::interaction_reach(s, col), 2.0 * col.max(r_max * growth) + s.skin);
+  for (const PendingGroup& g : pending)
+    for (std::size_t b = 0; b < g.bodies.size(); ++b) {
+      if (g.bodies.tmpl[b] == core::kSphereTemplate) r_max = std::max(r_max, g.bodies.scale[b]);
+      bound_later = std::max(bound_later, g.bodies.scale[b] * s.templates[g.bodies.tmpl[b]].bounding_radius);
+    }
+  return std::max({par::interaction_reach(s, col), 2.0 * col.max(r_max * growth) + s.skin,
+                   2.0 * col.max(bound_later) + s.skin});
+}
+
+// Where the bodies inserted later will be: the blocks must cover them.
+std::vector<core::Vec3> pending_positions(const std::vector<PendingGroup>& pending) {
+  std::vector<core::Vec3> out;
+  for (const PendingGroup& g : pending) out.insert(out.end(), g.bodies.x.begin(), g.bodies.x.end());
+  return out;
 }
 
 // extra_reach: a restarted run's first lists need one skin more (core::rebuild_for_restart).
 std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
                                       const io::CaseConfig& c, const core::State& state,
-                                      double extra_reach) {
+                                      const std::vector<PendingGroup>& pending, double extra_reach) {
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const io::DecompositionConfig& d = c.decomposition;
-  const double reach = planned_reach(c, state, col) + extra_reach;
+  const double reach = planned_reach(c, state, pending, col) + extra_reach;
   par::InitialSplit split = par::InitialSplit::metis();
   if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
   if (d.method == "bricks") split = par::InitialSplit::bricks();
@@ -59,7 +73,8 @@ std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
   const double rebalance = d.method == "metis" ? d.rebalance_threshold : 0.0;
   try {
     return std::make_unique<par::MpiHalo>(
-        comm, par::initial_partition(comm, state, reach, split), reach, rebalance);
+        comm, par::initial_partition(comm, state, reach, split, pending_positions(pending)), reach,
+        rebalance);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const core::InvariantError*>(&e)) throw;
     throw InputError(str("cannot decompose the domain over ", col.size(), " ranks: ", e.what()));
@@ -71,8 +86,9 @@ struct Prepared {
   io::CaseConfig config;
   core::State state;
   std::unique_ptr<core::Halo> halo;
-  std::vector<TemplateReport> templates;
-  std::vector<Selection> selections;
+  BuildOutputs built;  // templates, selections, groups held back, group gids
+  std::vector<TemplateReport>& templates = built.templates;
+  std::vector<Selection>& selections = built.selections;
   std::filesystem::path out;
   bool restarted = false;
   std::filesystem::path checkpoint;  // the file restarted from
@@ -123,10 +139,20 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
   Prepared p;
   p.config = io::read_case_config(o.config_path, o.overrides);
   p.out = o.out_dir.empty() ? "out/" + p.config.name : o.out_dir;
-  p.state = build_state(p.config, &p.templates, &p.selections);
+  p.state = build_state(p.config, &p.built);
   core::RebuildReference reference;
-  if (!o.restart.empty()) restore(p, o, col, reference);
-  p.halo = make_halo(comm, col, p.config, p.state, p.restarted ? p.state.skin : 0.0);
+  if (!o.restart.empty()) {
+    restore(p, o, col, reference);
+    // Groups of stages that have begun are in the checkpoint already.
+    const int begun = static_cast<int>(p.progress.stage) - (p.progress.stage_steps > 0 ? 0 : 1);
+    std::erase_if(p.built.pending, [&](const PendingGroup& g) { return g.stage <= begun; });
+    // Walls switched by the stages so far, before the first lists are made (a switch later
+    // would force a rebuild, and a new time step, that the uninterrupted run did not have).
+    for (std::size_t w = 0; w < p.state.walls.size(); ++w)
+      p.state.walls[w].active = begun < 0 ? p.config.walls[w].active
+                                          : wall_active_in_stage(p.config, static_cast<std::size_t>(begun), w);
+  }
+  p.halo = make_halo(comm, col, p.config, p.state, p.built.pending, p.restarted ? p.state.skin : 0.0);
   if (p.restarted) {
     core::rebuild_for_restart(p.state, *p.halo, col, reference);
     return p;
@@ -230,9 +256,11 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   core::StageTimers timers;
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
-                 p.selections, {}, {}, &checkpoints, {}, 0.0, 1};
+                 p.selections, {}, {}, &checkpoints, {}, 0.0, 1, &p.built.pending,
+                 &p.built.group_gids, {}};
   if (p.restarted) {
     run.report_rows = p.progress.report_rows;
+    run.report_reference = p.progress.report_reference;
     for (const nlohmann::json& ev : nlohmann::json::parse(p.progress.report_events))
       run.fabric_events.push_back(ev);
     for (const io::CompletedStage& c : p.progress.completed)
@@ -244,6 +272,12 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
     std::printf("case %s: %lld bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
                 p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
+  if (run.verbose && !p.built.pending.empty()) {
+    std::size_t later = 0;
+    for (const PendingGroup& g : p.built.pending) later += g.bodies.size();
+    std::printf("  %zu more bodies in %zu group(s) enter at later stages (the time step is set as they do)\n",
+                later, p.built.pending.size());
+  }
   if (run.verbose && p.restarted)
     std::printf("restarted from %s (%.1f MB read in %.3f s): step %lld, t = %.6g s, stage %lld "
                 "'%s' (%lld steps done), job %lld\n",
@@ -275,6 +309,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
       std::printf("[%s] done: %lld steps, %.6g s simulated, %.2f s wall, ended by %s, ratio %.3g\n",
                   r.name.c_str(), static_cast<long long>(r.steps), r.time, r.wall_seconds,
                   r.end_reason.c_str(), r.final.unbalanced_ratio);
+    if (run.verbose) std::fflush(stdout);
     // The step that ended the stage may also be one to checkpoint or stop at (run_stage breaks
     // before asking): the checkpoint then begins the next stage.
     const auto action = checkpoints.after_step(p.state, col);
@@ -298,7 +333,10 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   summary["templates"] = templates_json(p.templates);
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
-    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows, run.fabric_events);
+    FootingEnd footing;
+    if (p.config.report.kind == "footing") footing = footing_end(p.config, p.selections, p.state, col);
+    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows,
+                                              run.fabric_events, run.report_reference, &footing);
     summary["report"] = report;
     for (const auto& [key, value] : report.items())
       // The stable top-level keys: all but the curves and the per-box details.

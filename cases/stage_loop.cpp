@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 
 #include "cases/case_builder.hpp"
 #include "cases/checkpointing.hpp"
 #include "cases/fabric_measure.hpp"
+#include "cases/footing_report.hpp"
 #include "cases/report_rows.hpp"
 #include "cases/selections.hpp"
 #include "cases/snapshots.hpp"
@@ -20,7 +22,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // The stage's settings: what a restart in the middle of the stage sets again.
-void apply_stage_settings(RunContext& run, const io::StageConfig& stage) {
+void apply_stage_settings(RunContext& run, std::size_t index) {
+  const io::StageConfig& stage = run.config.stages[index];
   core::State& s = run.state;
   s.materials = stage_materials(run.config, stage);
   s.laws.build(s.materials, s.pair_overrides);
@@ -33,13 +36,36 @@ void apply_stage_settings(RunContext& run, const io::StageConfig& stage) {
     if (const auto it = stage.wall_servos.find(s.walls[w].name); it != stage.wall_servos.end())
       s.servos[w] = it->second;
   s.wall_reactions_every_step = false;
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const bool active = wall_active_in_stage(run.config, index, w);
+    if (active != s.walls[w].active) s.force_rebuild = true;  // its contacts appear or go
+    s.walls[w].active = active;
+  }
+}
+
+// Whether a body belongs to one of the named [[bodies]] groups.
+std::function<bool(core::Gid)> in_groups(const RunContext& run, const std::vector<std::string>& names) {
+  if (names.empty() || !run.group_gids) return {};
+  std::vector<std::pair<core::Gid, core::Gid>> ranges;
+  for (const std::string& name : names)
+    for (std::size_t k = 0; k < run.config.bodies.size(); ++k)
+      if (run.config.bodies[k].name == name) ranges.push_back((*run.group_gids)[k]);
+  return [ranges](core::Gid g) {
+    for (const auto& [first, last] : ranges)
+      if (g >= first && g < last) return true;
+    return false;
+  };
 }
 
 // What happens once as the stage begins: set wall velocities, actions on bodies, clump
 // replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
 // may have changed them since.)
-void begin_stage(RunContext& run, const io::StageConfig& stage) {
+void begin_stage(RunContext& run, std::size_t index) {
+  const io::StageConfig& stage = run.config.stages[index];
   core::State& s = run.state;
+  if (run.pending)
+    for (const PendingGroup& g : *run.pending)
+      if (g.stage == static_cast<int>(index)) insert_group(s, g, run.collectives.rank() == 0);
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const auto it = stage.wall_velocities.find(s.walls[w].name);
     s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second
@@ -50,7 +76,8 @@ void begin_stage(RunContext& run, const io::StageConfig& stage) {
   apply_selection_actions(s, run.selections, stage);
   if (!stage.replace.template_name.empty())
     core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),
-                                      clump_match(stage.replace), stage.replace.seed);
+                                      clump_match(stage.replace), stage.replace.seed, 0,
+                                      in_groups(run, stage.replace.of));
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
 }
 
@@ -176,8 +203,13 @@ std::vector<std::string> series_columns(const core::State& s,
 StageResult run_stage(RunContext& run, std::size_t index, const StageResult* resume) {
   const io::StageConfig& stage = run.config.stages[index];
   core::State& s = run.state;
-  apply_stage_settings(run, stage);
-  if (!resume) begin_stage(run, stage);
+  apply_stage_settings(run, index);
+  if (!resume) begin_stage(run, index);
+  if (!resume && run.config.report.kind == "footing" &&
+      static_cast<int>(index) == run.config.report.load_stage) {
+    run.report_reference = footing_poses(run.config, run.selections, s, run.collectives);
+    if (run.snapshots) write_snapshot(run);  // the bed as loading begins (Fig 16 maps against it)
+  }
   if (run.report_rows.empty() && !run.config.report.kind.empty()) {  // the initial state, once
     core::reduce_wall_reactions(s, run.collectives);
     record_report_row(run, index);
@@ -215,6 +247,13 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       }
       if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
+        break;
+      }
+    }
+    if (stage.stop_wall >= 0 && result.steps % stage.check_interval == 0) {
+      if (!series_due) core::reduce_wall_reactions(s, run.collectives);
+      if (s.walls[stage.stop_wall].normal_force / stage.stop_area >= stage.stop_stress) {
+        result.end_reason = "stop_wall_stress";
         break;
       }
     }

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "cases/case_builder.hpp"
 #include "cases/selections.hpp"
 #include "core/advance.hpp"
 #include "core/measures.hpp"
@@ -47,6 +48,12 @@ struct RunContext {
   std::vector<StageResult> completed;        // stages finished, before a restart too
   double wall_seconds_before = 0.0;          // wall time of the jobs before a restart
   std::int64_t jobs = 1;                     // this job's number in the run
+  // Groups that enter at a later stage (a restart keeps those whose stage has not begun), and
+  // the gid range of every [[bodies]] group.
+  const std::vector<PendingGroup>* pending = nullptr;
+  const std::vector<std::pair<core::Gid, core::Gid>>* group_gids = nullptr;
+  // The footing report's per-body poses as its load stage began (cases/footing_report.hpp).
+  std::vector<double> report_reference;
 };
 
 // Runs stage number `index` of the config. resume: the stage's progress when a restarted run

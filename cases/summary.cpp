@@ -27,7 +27,7 @@ json measures_json(const core::Measures& m) {
 json resolved_parameters(const io::CaseConfig& c, const core::State& s, std::int64_t bodies) {
   json materials = json::array();
   for (const core::Material& m : c.materials)
-    materials.push_back({{"name", m.name}, {"wall", m.is_wall}, {"density", m.density},
+    materials.push_back({{"name", m.name}, {"wall", m.is_wall}, {"density", m.density}, {"mass_scale", m.mass_scale},
                          {"emod", m.emod}, {"kratio", m.kratio}, {"friction", m.friction},
                          {"damp_normal", m.damp_normal}, {"damp_shear", m.damp_shear},
                          {"dashpot_mode", m.dashpot_mode},

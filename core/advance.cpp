@@ -190,7 +190,8 @@ void rebuild(State& s, Halo& halo, Collectives& collectives) {
   } else {
     s.dt = s.dt_control.fixed_dt;
   }
-  if (s.dt_prev == 0.0) s.dt_prev = s.dt;
+  // First step, or first with bodies (a run whose bodies enter at a stage starts empty).
+  if (s.dt_prev == 0.0 || !std::isfinite(s.dt_prev)) s.dt_prev = s.dt;
   s.force_rebuild = false;
   ++s.rebuilds;
 }
@@ -223,7 +224,8 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     update_pebble_positions(s.pebbles, s.bodies, s.templates, 0, s.bodies.n_owned);
   }
   double wall_moved = 0.0;
-  for (const Wall& w : s.walls) wall_moved = std::max(wall_moved, w.moved_since_rebuild());
+  for (const Wall& w : s.walls)
+    if (w.active) wall_moved = std::max(wall_moved, w.moved_since_rebuild());
   const double moved = collectives.max(max_pebble_displacement(s));
   if (s.force_rebuild || moved > 0.5 * s.skin || wall_moved > 0.5 * s.skin) {
     ScopedStage t(timers, Stage::kRebuild);

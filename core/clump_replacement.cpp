@@ -23,17 +23,18 @@ Quat random_orientation(std::uint64_t seed, Gid gid) {
 }
 
 std::size_t replace_spheres_with_clumps(State& s, int tmpl, ClumpMatch match, std::uint64_t seed,
-                                        std::size_t first_body) {
+                                        std::size_t first_body,
+                                        const std::function<bool(Gid)>& only) {
   DEM_CHECK(tmpl > kSphereTemplate && tmpl < static_cast<int>(s.templates.size()),
             "replacement template ", tmpl);
   const ClumpTemplate& t = s.templates[tmpl];
   BodyStore& bd = s.bodies;
   std::size_t replaced = 0;
   for (std::size_t b = first_body; b < bd.n_owned; ++b) {
-    if (bd.tmpl[b] != kSphereTemplate) continue;
+    if (bd.tmpl[b] != kSphereTemplate || (only && !only(bd.gid[b]))) continue;
     const double r = bd.scale[b];
     const double scale = replacement_scale(t, match, r);
-    const BodyMass m = body_mass(t, s.materials[bd.material[b]].density, scale);
+    const BodyMass m = body_mass(t, s.materials[bd.material[b]].inertial_density(), scale);
     bd.scale[b] = scale;
     bd.tmpl[b] = tmpl;
     bd.mass[b] = m.mass;

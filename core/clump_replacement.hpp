@@ -7,6 +7,7 @@
 // from the template and the body's material density. Contact histories of the replaced bodies
 // are dropped and the next step rebuilds the neighbour lists.
 #pragma once
+#include <functional>
 #include <cstdint>
 
 #include "core/state.hpp"
@@ -19,9 +20,10 @@ enum class ClumpMatch { volume, bounding_radius };
 double replacement_scale(const ClumpTemplate& t, ClumpMatch match, double r);
 // Uniform random rotation (Shoemake 1992, "Uniform random rotations") from the counter RNG.
 Quat random_orientation(std::uint64_t seed, Gid gid);
-// Replaces the owned spheres from body first_body on; returns how many. tmpl must not be the
-// sphere template.
+// Replaces the owned spheres from body first_body on (those for which `only` holds, when given);
+// returns how many. tmpl must not be the sphere template.
 std::size_t replace_spheres_with_clumps(State& state, int tmpl, ClumpMatch match,
-                                        std::uint64_t seed, std::size_t first_body = 0);
+                                        std::uint64_t seed, std::size_t first_body = 0,
+                                        const std::function<bool(Gid)>& only = {});
 
 }  // namespace dem::core

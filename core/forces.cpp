@@ -211,7 +211,8 @@ void gather_forces(State& s) {
         t -= m;
       }
     }
-    bd.f[b] = f + bd.mass[b] * s.gravity + bd.f_applied[b];
+    // Gravity on the true mass (a density-scaled body moves with mass x mass_scale).
+    bd.f[b] = f + (bd.mass[b] / s.materials[bd.material[b]].mass_scale) * s.gravity + bd.f_applied[b];
     bd.t[b] = t + bd.t_applied[b];
   }
 }

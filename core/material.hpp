@@ -18,6 +18,10 @@ enum class NormalForceMode : unsigned char { kAbsolute = 0, kIncremental = 1 }; 
 struct Material {
   std::string name;
   double density = 0.0;          // kg/m^3 (unused for wall materials)
+  // Density scaling (PFC, a quasi-static tool): bodies move with mass and inertia x mass_scale
+  // while gravity pulls on the true mass; the critical time step grows by sqrt(mass_scale).
+  double mass_scale = 1.0;
+  double inertial_density() const { return density * mass_scale; }
   double emod = 0.0;             // contact effective modulus E* (Pa), eq 1
   double kratio = 1.0;           // kappa = kn/ks, eq 2
   double friction = 0.0;         // Coulomb coefficient mu

@@ -18,6 +18,7 @@ void build_wall_contacts(WallContactList& list, const PebbleStore& pb, std::size
     for (int i = pb.body_first[b]; i < pb.body_first[b + 1]; ++i) {
       for (std::size_t w = 0; w < walls.size(); ++w) {
         const Wall& wall = walls[w];
+        if (!wall.active) continue;
         if (wall.kind == WallKind::kMesh) {
           const auto tris = wall_candidate_triangles(wall, pb.x[i], pb.r[i] + skin);
           if (tris.empty()) continue;

@@ -41,6 +41,9 @@ struct Wall {
   // behind a face (e.g. a clump just put in place of a sphere at a box wall) is pushed back to
   // the front, by the depth of its centre plus its radius; behind an edge or a vertex nothing.
   bool one_sided = false;
+  // An inactive wall touches nothing (a temporary wall of a stage, a platen put away); stages
+  // switch it, and the list rebuild that follows drops or finds its contacts.
+  bool active = true;
   Vec3 velocity = Vec3::Zero();
   double radial_velocity = 0.0;  // cylinder: d(radius)/dt
   Vec3 origin_at_rebuild = Vec3::Zero();

@@ -36,6 +36,7 @@ struct WallConfig {
   bool one_sided = false;  // mesh: only the side the triangle normals point to
   core::Vec3 velocity = core::Vec3::Zero();
   double radial_velocity = 0.0;
+  bool active = true;  // an inactive wall touches nothing (stages switch it: a temporary wall)
   std::string where;  // FILE:LINE of the [[walls]] entry, for messages of the case builder
 };
 
@@ -69,6 +70,7 @@ struct ClumpReplacement {
   std::string template_name;  // empty: none
   std::string match = "volume";  // volume | bounding_radius
   std::uint64_t seed = 1;
+  std::vector<std::string> of;  // a stage's replacement: only the spheres of these groups (all: empty)
 };
 
 struct BodyGroupConfig {
@@ -92,6 +94,10 @@ struct BodyGroupConfig {
   // bond_model is set, bonds the pebble pairs of its bodies whose gap is at most bond_gap.
   std::string bond_model;
   double bond_gap = 0.0;
+  // Index of the stage at whose start the group enters the run (a layer of an undercompaction
+  // fill, a geogrid sheet); < 0: present from the start.
+  int insert_stage = -1;
+  std::string insert_stage_name;  // as given, resolved once the stages are read
   std::string where;  // FILE:LINE of the [[bodies]] entry
 };
 
@@ -144,6 +150,13 @@ struct ReportConfig {
   std::string fabric_wall;
   std::optional<core::BoxRegion> fabric_region;
   std::vector<double> fabric_at;  // m, increasing
+  // footing: the footing wall loaded in load_stage over `area`, the soil selection whose
+  // rotations are classed, the geogrid layer selections (top first), the pressures (Pa) at which
+  // the settlement is reported.
+  std::string footing, soil;
+  double footing_area = 0.0;
+  std::vector<std::string> geogrid_layers;
+  std::vector<double> settlement_pressures{1e6, 2e6, 4e6, 5e6, 6e6};
 };
 
 struct StageConfig {
@@ -159,6 +172,11 @@ struct StageConfig {
   std::map<std::string, core::Vec3> wall_velocities;
   std::map<std::string, double> wall_ramps;  // s: the velocity rises as 1/2 (1 - cos(pi t / T))
   std::map<std::string, core::WallServo> wall_servos;  // wall indices resolved
+  std::map<std::string, bool> wall_active;  // switched as the stage begins; stays so after it
+  // Ends the stage when the normal stress Fn / area on this wall reaches stress (Pa): a footing
+  // loaded to a pressure. Checked every check_interval steps; wall < 0: not used.
+  int stop_wall = -1;
+  double stop_stress = 0.0, stop_area = 0.0;
   std::map<std::string, SelectionAction> selection_actions;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
   ClumpReplacement replace;  // at the start of the stage, every sphere becomes a clump

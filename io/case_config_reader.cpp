@@ -101,6 +101,9 @@ core::Material read_material(const TomlTable& t, bool is_pair) {
     if (!m.is_wall) {
       m.density = t.number("density");
       t.require(m.density > 0.0 && std::isfinite(m.density), "density", "must be > 0 (kg/m^3)");
+      m.mass_scale = t.number("mass_scale", 1.0);
+      t.require(m.mass_scale >= 1.0 && std::isfinite(m.mass_scale), "mass_scale",
+                "must be >= 1 (density scaling of the inertia; gravity keeps the true mass)");
     }
     m.local_damping = t.number("local_damping", 0.0);
     t.require(m.local_damping >= 0.0 && m.local_damping < 1.0, "local_damping", "must be in [0, 1)");
@@ -155,6 +158,7 @@ void read_bodies(const TomlTable& root, CaseConfig& c);
 void read_selections(const TomlTable& root, CaseConfig& c);
 void read_explicit_bonds(const TomlTable& root, CaseConfig& c);
 void read_stages(const TomlTable& root, CaseConfig& c);
+void resolve_insert_stages(CaseConfig& c);
 
 }  // namespace
 
@@ -249,6 +253,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
   read_explicit_bonds(top, c);
   read_selections(top, c);
   read_stages(top, c);
+  resolve_insert_stages(c);
   read_report(top, c);
   if (auto t = top.table("output")) {
     c.output.series_interval = t->integer("series_interval", 100);
@@ -299,6 +304,7 @@ void read_walls(const TomlTable& top, CaseConfig& c) {
     t.require(mat >= 0, "material", "names no [[materials]] entry");
     t.require(c.materials[mat].is_wall, "material", "must be a wall material (wall = true)");
     w.velocity = t.vec3("velocity", core::Vec3::Zero());
+    w.active = t.boolean("active", true);
     if (w.type == "plane") {
       w.point = t.vec3("point");
       w.normal = t.vec3("normal");
@@ -432,6 +438,11 @@ ClumpReplacement read_replacement(const TomlTable& parent, const std::string& ke
   const std::int64_t seed = t->integer("seed", static_cast<std::int64_t>(c.seed));
   t->require(seed >= 0, "seed", "must be >= 0");
   r.seed = static_cast<std::uint64_t>(seed);
+  if (key == "replace_spheres" && t->has("of")) {
+    r.of = t->strings("of");
+    for (const std::string& name : r.of)
+      t->require(has_named(c.bodies, name), "of", str("names no [[bodies]] group '", name, "'"));
+  }
   t->finish();
   return r;
 }
@@ -456,6 +467,9 @@ void read_bodies(const TomlTable& top, CaseConfig& c) {
               "must be >= 0 (m/s)");
     g.fixed_dofs = read_fixed(t);
     if (t.has("clump")) g.clump = read_replacement(t, "clump", c);
+    g.insert_stage_name = t.string("insert_at_stage", "");
+    if (t.has("insert_at_stage"))
+      t.require(g.type != "file", "insert_at_stage", "is for generated groups (lattice, random, geogrid)");
     if (g.type == "lattice" || g.type == "random") {
       g.region = read_box(t, "region");
       if (t.has("inside_wall")) {
@@ -653,10 +667,11 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         const auto props = walls->table(name);
         if (!props)
           walls->fail(name, "expected a table { velocity = [vx, vy, vz] } or { servo = {...} }");
+        if (props->has("active")) s.wall_active[name] = props->boolean("active", true);
         if (auto servo = props->table("servo")) {
           if (props->has("velocity")) props->fail("velocity", "a servo-controlled wall has no set velocity");
           s.wall_servos[name] = read_servo(*servo, c, name);
-        } else {
+        } else if (props->has("velocity") || !props->has("active")) {
           s.wall_velocities[name] = props->vec3("velocity");
           if (props->has("ramp_time")) {
             const double ramp = props->number("ramp_time");
@@ -667,10 +682,32 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         props->finish();
       }
     }
+    if (auto stop = t.table("stop_wall_stress")) {
+      const std::string wall = stop->string("wall");
+      s.stop_wall = wall_index(c, wall);
+      stop->require(s.stop_wall >= 0, "wall", "names no [[walls]] entry");
+      s.stop_stress = 1e3 * stop->number("stress_kPa");
+      stop->require(s.stop_stress > 0.0, "stress_kPa", "must be > 0 (compression on the wall)");
+      s.stop_area = stop->number("area");
+      stop->require(s.stop_area > 0.0, "area", "must be > 0 (m^2): the loaded area");
+      stop->finish();
+    }
     t.finish();
     c.stages.push_back(s);
   }
   if (c.stages.empty()) throw InputError(str(c.file, ": no [[stages]] defined"));
+}
+
+// [[bodies]] insert_at_stage names a stage, known only once the stages are read.
+void resolve_insert_stages(CaseConfig& c) {
+  for (BodyGroupConfig& g : c.bodies) {
+    if (g.insert_stage_name.empty()) continue;
+    for (std::size_t k = 0; k < c.stages.size(); ++k)
+      if (c.stages[k].name == g.insert_stage_name) g.insert_stage = static_cast<int>(k);
+    if (g.insert_stage < 0)
+      throw InputError(str(g.where, ": key 'insert_at_stage' = \"", g.insert_stage_name,
+                           "\": names no [[stages]] entry"));
+  }
 }
 
 }  // namespace

@@ -42,7 +42,8 @@
 //                snapshot_files (one per line); datasets completed_steps (S, int64),
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
 //                selection_first (nsel+1, int64), selection_gid (int64),
-//                report_rows (R×report_columns; attrs report_columns, report_events (JSON)), snapshot_step (int64), snapshot_time
+//                report_rows (R×report_columns; attrs report_columns, report_events (JSON)),
+//                report_reference (M×8, optional: footing report), snapshot_step (int64), snapshot_time
 #pragma once
 #include <mpi.h>
 
@@ -82,6 +83,9 @@ struct CaseProgress {
   std::vector<std::vector<std::int64_t>> selection_gids;  // sorted
   std::vector<std::vector<double>> report_rows;  // the reports' time series (equal widths)
   std::string report_events = "[]";  // JSON array: the fabric records taken so far
+  // The footing report's per-body reference (gid, x, y, z, qw, qx, qy, qz per body, gid order)
+  // taken as its load stage began; empty before or without one.
+  std::vector<double> report_reference;
   std::vector<SnapshotEntry> snapshots;
   double wall_seconds = 0.0;  // wall time of the run so far, over all its jobs
   std::int64_t jobs = 1;      // runs that made it: 1 + restarts

@@ -412,6 +412,8 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   h5::write_string_attribute(g.get(), "report_events", p.report_events);
   write_replicated(comm, rank, g.get(), xfer, "report_rows", Type::kFloat64,
                    std::max<std::int64_t>(cols, 1), rows);
+  write_replicated(comm, rank, g.get(), xfer, "report_reference", Type::kFloat64, 8,
+                   p.report_reference);
 
   std::vector<std::string> files;
   std::vector<std::int64_t> snap_step;

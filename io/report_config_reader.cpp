@@ -56,6 +56,32 @@ void read_direct_shear_report(const TomlTable& t, CaseConfig& c) {
   }
 }
 
+// [report] kind = "footing" (docs/CONFIG.md).
+void read_footing_report(const TomlTable& t, CaseConfig& c) {
+  ReportConfig& r = c.report;
+  r.footing = t.string("footing");
+  t.require(wall_index(c, r.footing) >= 0, "footing", "names no [[walls]] entry");
+  r.footing_area = t.number("area");
+  t.require(r.footing_area > 0.0, "area", "must be > 0 (m^2): the footing area of the model");
+  const std::string stage = t.string("load_stage");
+  for (std::size_t k = 0; k < c.stages.size(); ++k)
+    if (c.stages[k].name == stage) r.load_stage = static_cast<int>(k);
+  t.require(r.load_stage >= 0, "load_stage", "names no [[stages]] entry");
+  r.soil = t.string("soil");
+  t.require(has_named(c.selections, r.soil), "soil", "names no [[selections]] entry");
+  if (t.has("geogrid_layers")) r.geogrid_layers = t.strings("geogrid_layers");
+  for (const std::string& name : r.geogrid_layers)
+    t.require(has_named(c.selections, name), "geogrid_layers", str("'", name, "' names no [[selections]] entry"));
+  if (t.has("settlement_at_MPa")) {
+    r.settlement_pressures.clear();
+    for (double mpa : t.numbers("settlement_at_MPa", 0)) r.settlement_pressures.push_back(1e6 * mpa);
+    t.require(!r.settlement_pressures.empty() &&
+                  std::is_sorted(r.settlement_pressures.begin(), r.settlement_pressures.end()) &&
+                  r.settlement_pressures.front() > 0.0,
+              "settlement_at_MPa", "must be a non-empty increasing list of pressures > 0 (MPa)");
+  }
+}
+
 }  // namespace
 
 void read_report(const TomlTable& top, CaseConfig& c) {
@@ -106,8 +132,10 @@ void read_report(const TomlTable& top, CaseConfig& c) {
                "must come after unload_stage");
   } else if (r.kind == "direct_shear") {
     read_direct_shear_report(*t, c);
+  } else if (r.kind == "footing") {
+    read_footing_report(*t, c);
   } else {
-    t->fail("kind", "must be \"tensile\", \"cantilever\", \"triaxial\" or \"direct_shear\"");
+    t->fail("kind", "must be \"tensile\", \"cantilever\", \"triaxial\", \"direct_shear\" or \"footing\"");
   }
   t->finish();
 }

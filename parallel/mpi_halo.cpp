@@ -239,7 +239,7 @@ double interaction_reach(const core::State& s, core::Collectives& col) {
 }
 
 BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double reach,
-                                 InitialSplit split) {
+                                 InitialSplit split, const std::vector<Vec3>& later) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -247,7 +247,10 @@ BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double rea
   if (s.bodies.size() > 0) {
     lo = hi = s.bodies.x[0];
     for (const Vec3& x : s.bodies.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  } else if (!later.empty()) {
+    lo = hi = later[0];
   }
+  for (const Vec3& x : later) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   const Vec3 margin = Vec3::Constant(reach);
   BlockGridRequest request{lo - margin, hi + margin, reach, size};
   const BlockGrid grid = make_block_grid(request);

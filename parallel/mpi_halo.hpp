@@ -72,9 +72,11 @@ struct InitialSplit {
 
 // The block grid and the first partition for a state whose bodies every rank holds (just
 // generated): the box is the bodies' bounding box grown by a margin, blocks at least `reach`
-// wide, vertex weights the pebbles per block.
+// wide, vertex weights the pebbles per block. `later`: where bodies inserted later will be (the
+// box covers them; they weigh nothing yet, a rebalance follows them).
 BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach,
-                                 InitialSplit split = InitialSplit::metis());
+                                 InitialSplit split = InitialSplit::metis(),
+                                 const std::vector<core::Vec3>& later = {});
 // 2 x largest body bounding radius + skin, the same on every rank.
 double interaction_reach(const core::State& state, core::Collectives& collectives);
 

@@ -80,3 +80,17 @@ add_test(NAME equivalence_direct_shear_np1_np2
                  --set report.fabric_at_mm=[0.0,0.3])
 set_tests_properties(equivalence_direct_shear_np1_np2 PROPERTIES
                      TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# The footing mini case, shortened: layers and a geogrid sheet entering the run at their stages
+# (put in on rank 0, migrated to their owners), platens switched on and off, the footing stopped
+# by its pressure, and the footing report's poses; on 1 and 2 ranks, restarted in the middle of a
+# layer's compaction (1 -> 2) and of the loading (2 -> 1).
+add_test(NAME equivalence_footing_np1_np2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
+                 ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml 1 2 1>2@15000 2>1@50000 --
+                 --set stages.relax_1.max_time=0.005 --set stages.relax_2.max_time=0.005
+                 --set stages.relax_3.max_time=0.005 --set stages.grid_1.max_time=0.005
+                 --set stages.compact.max_time=0.005 --set stages.friction_on.max_time=0.005
+                 --set stages.load.max_time=0.01)
+set_tests_properties(equivalence_footing_np1_np2 PROPERTIES
+                     TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")

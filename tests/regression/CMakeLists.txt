@@ -39,6 +39,15 @@ set_tests_properties(regression_direct_shear_mini PROPERTIES
   TIMEOUT 600
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
+# The footing mini case (cases/footing/mini.toml): undercompaction layers, a geogrid sheet, the
+# footing loaded; physics and report checks, and the Fig 14 / Fig 16 plots.
+add_test(NAME regression_footing_mini
+         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini")
+set_tests_properties(regression_footing_mini PROPERTIES
+  LABELS regression
+  TIMEOUT 900
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
 # The calibration driver's search (cases/calibration/calibrate.py) against a stand-in model with
 # known answers: targets met within tolerance, exit 3 when unreachable, 2 on bad arguments.
 add_test(NAME regression_calibrate_search

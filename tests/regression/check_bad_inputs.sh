@@ -82,6 +82,14 @@ shear_no_such_stage       | 2 | check @C@/../../../cases/direct_shear/mini_spher
 shear_fabric_not_sorted   | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.fabric_at_mm=[5.0,0.0] | key 'report.fabric_at_mm' ;; increasing list of slides
 shear_push_zero           | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.platen_25.servo.push_direction=[0.0,0.0,0.0] | key 'stages[3].walls.platen_25.servo.push_direction' ;; must be a non-zero vector
 shear_ramp_negative       | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.lower_25.ramp_time=-1.0 | key 'stages[3].walls.lower_25.ramp_time' = -1.0 ;; must be > 0 (s)
+insert_unknown_stage      | 2 | check @C@/../../../cases/footing/mini.toml --set bodies.layer_1.insert_at_stage="pour" | bodies[0] ;; key 'insert_at_stage' = "pour" ;; names no [[stages]] entry
+insert_nothing_at_start   | 2 | check @C@/../../../cases/footing/mini.toml --set bodies.layer_1.insert_at_stage="relax_1" | mini.toml ;; no body is in the run as the first stage begins
+stop_stress_unknown_wall  | 2 | check @C@/../../../cases/footing/mini.toml --set stages.load.stop_wall_stress.wall="lid" | key 'stages[10].stop_wall_stress.wall' = 'lid' ;; names no [[walls]] entry
+stop_stress_zero_area     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.load.stop_wall_stress.area=0.0 | key 'stages[10].stop_wall_stress.area' = 0.0 ;; must be > 0 (m^2)
+mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
+replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
+footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry
+footing_report_no_stage   | 2 | check @C@/../../../cases/footing/mini.toml --set report.load_stage="press" | key 'report.load_stage' = 'press' ;; names no [[stages]] entry
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
@@ -91,6 +99,7 @@ shipped_cantilever        | 0 | check @C@/../../../cases/cantilever/cantilever.t
 shipped_tensile_md        | 0 | check @C@/../../../cases/geogrid_tensile/tensile_md.toml | tensile_md.toml: valid ;; "bodies": 920
 shipped_tensile_xmd       | 0 | check @C@/../../../cases/geogrid_tensile/tensile_xmd.toml | tensile_xmd.toml: valid ;; "bodies": 720
 good_check                | 0 | check @C@/good.toml                                | good.toml: valid ;; "dt_mode": "auto"
+shipped_footing_default   | 0 | check @C@/../../../cases/footing/default.toml | default.toml: valid ;; "bodies": 0
 good_templates            | 0 | check @C@/good_templates.toml                      | good_templates.toml: valid ;; "pebbles": 79 ;; "union_over_mesh_volume": 0.94385
 EOF
 )

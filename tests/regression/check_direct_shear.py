@@ -13,13 +13,7 @@ import sys
 REFERENCE_PHI_PEAK = 39.5   # deg, mini_spheres.toml (one-sided boxes), recorded 2026-12-14
 PHI_BAND = 4.0              # deg
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+from checks import check, finish  # noqa: E402 (tests/regression/checks.py)
 
 
 s = json.load(open(f"{sys.argv[1]}/summary.json"))
@@ -53,5 +47,4 @@ check(fab[0]["a_t"] < 0.02 and fab[1]["a_t"] > 2 * fab[0]["a_t"],
       f"no tangential-force anisotropy before the shear (frictionless preparation): a_t {fab[0]['a_t']:.4f} -> {fab[1]['a_t']:.4f}")
 check(fab[1]["a_n"] > fab[0]["a_n"], f"normal-force anisotropy grows with shear: {fab[0]['a_n']:.3f} -> {fab[1]['a_n']:.3f}")
 check(abs(sum(e * (2 * math.pi / len(fab[0]["E"])) for e in fab[0]["E"]) - 1.0) < 1e-9, "E(theta) integrates to 1")
-if failures:
-    sys.exit(f"{len(failures)} check(s) failed")
+finish("direct_shear")

@@ -13,13 +13,7 @@ import sys
 REFERENCE_E_MPA = 82.5       # mini.toml, recorded 2026-12-14 (REPORT.md)
 E_BAND = 0.10                # a change of the physics by more than 10% is a regression
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+from checks import check, finish  # noqa: E402 (tests/regression/checks.py)
 
 
 run = sys.argv[1]
@@ -47,5 +41,4 @@ check(len(rows) == len(r["curve_axial_strain"]) and float(rows[0]["axial_strain"
       f"report_curve.csv has the {len(rows)} rows of the report, starting at zero strain")
 peak = max(range(len(rows)), key=lambda i: float(rows[i]["axial_strain"]))
 check(float(rows[peak]["deviator_kPa"]) > 0.5 * r["peak_deviator_kPa"], "the deviator peaks where the strain does")
-if failures:
-    sys.exit(f"{len(failures)} check(s) failed")
+finish("triaxial")

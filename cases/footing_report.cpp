@@ -1,0 +1,174 @@
+#include "cases/footing_report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "cases/report_helpers.hpp"
+
+namespace dem::cases {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr int kPose = 8;  // gid, x (3), q (4)
+
+bool in_report(const io::ReportConfig& r, const Selection& sel) {
+  return sel.name == r.soil ||
+         std::find(r.geogrid_layers.begin(), r.geogrid_layers.end(), sel.name) != r.geogrid_layers.end();
+}
+
+const Selection& named(const std::vector<Selection>& selections, const std::string& name) {
+  for (const Selection& s : selections)
+    if (s.name == name) return s;
+  throw core::InvariantError(core::str("no selection '", name, "'"));
+}
+
+// Pose rows by gid (rows sorted by gid).
+const double* find_pose(const std::vector<double>& poses, core::Gid g) {
+  std::size_t lo = 0, hi = poses.size() / kPose;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (static_cast<core::Gid>(poses[mid * kPose]) < g) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < poses.size() / kPose && static_cast<core::Gid>(poses[lo * kPose]) == g ? &poses[lo * kPose] : nullptr;
+}
+
+core::Quat quat_of(const double* p) { return core::Quat(p[4], p[5], p[6], p[7]); }
+
+}  // namespace
+
+std::vector<double> footing_poses(const io::CaseConfig& c, const std::vector<Selection>& selections,
+                                  const core::State& s, core::Collectives& col) {
+  std::vector<const Selection*> picked;
+  for (const Selection& sel : selections)
+    if (in_report(c.report, sel)) picked.push_back(&sel);
+  std::vector<double> local;
+  const core::BodyStore& bd = s.bodies;
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    if (std::none_of(picked.begin(), picked.end(), [&](const Selection* sel) { return sel->contains(bd.gid[b]); }))
+      continue;
+    const core::Quat& q = bd.q[b];
+    local.insert(local.end(), {static_cast<double>(bd.gid[b]), bd.x[b].x(), bd.x[b].y(), bd.x[b].z(),
+                               q.w(), q.x(), q.y(), q.z()});
+  }
+  std::vector<double> all = col.gather_all(local);
+  std::vector<std::size_t> order(all.size() / kPose);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a * kPose] < all[b * kPose]; });
+  std::vector<double> sorted;
+  sorted.reserve(all.size());
+  for (std::size_t k : order) sorted.insert(sorted.end(), all.begin() + k * kPose, all.begin() + (k + 1) * kPose);
+  return sorted;
+}
+
+FootingEnd footing_end(const io::CaseConfig& c, const std::vector<Selection>& selections,
+                       const core::State& s, core::Collectives& col) {
+  FootingEnd end;
+  end.poses = footing_poses(c, selections, s, col);
+  const core::PebbleStore& pb = s.pebbles;
+  const core::BondList& bl = s.bonds;
+  for (const std::string& layer : c.report.geogrid_layers) {
+    const Selection& sel = named(selections, layer);
+    double strain = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < bl.size() && bl.pebble1.size() == bl.size(); ++k) {
+      const int i = bl.pebble1[k], j = bl.pebble2[k];
+      if (bl.bonds[k].state != core::BondState::kBonded || static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned)
+        continue;
+      if (!sel.contains(s.bodies.gid[pb.body[i]]) || !sel.contains(s.bodies.gid[pb.body[j]])) continue;
+      // Axial strain Fn / (kn A (R1 + R2)): the bond's elongation over its length (eq 12a).
+      strain = std::max(strain, bl.bonds[k].h.fn / (bl.section[k].kn_area * (pb.r[i] + pb.r[j])));
+    }
+    end.layer_strain.push_back(col.max(strain));
+  }
+  return end;
+}
+
+json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const core::State& s,
+                    const std::vector<Selection>& selections,
+                    const std::vector<std::vector<double>>& rows, const std::vector<double>& reference,
+                    const FootingEnd& end) {
+  const io::ReportConfig& r = c.report;
+  int w = -1;
+  for (std::size_t k = 0; k < s.walls.size(); ++k)
+    if (s.walls[k].name == r.footing) w = static_cast<int>(k);
+  json j;
+  j["geogrid_layers"] = r.geogrid_layers.size();
+  bool clumps = false;
+  for (const io::StageConfig& st : c.stages) clumps |= !st.replace.template_name.empty();
+  for (const io::BodyGroupConfig& g : c.bodies) clumps |= !g.clump.template_name.empty();
+  j["particles"] = clumps ? "clumps" : "spheres";
+  j["footing_area_m2"] = r.footing_area;
+  // The curve: from the first row of the load stage with the footing touching (Fn > 0), the
+  // pressure Fn / A and the settlement, the footing's descent since that row.
+  std::vector<double> pressure, settlement;
+  double z0 = std::nan("");
+  for (std::size_t i = reference_row(rows, r.load_stage); i < rows.size(); ++i) {
+    if (rows[i][ReportRowLayout::kStage] != r.load_stage) continue;
+    const double fn = rows[i][L.wall(w, ReportRowLayout::kNormalForce)];
+    const double z = wall_origin(L, rows[i], w).z();
+    if (std::isnan(z0) && fn > 0.0) z0 = z;
+    if (std::isnan(z0)) continue;
+    pressure.push_back(fn / r.footing_area / 1e6);
+    settlement.push_back((z0 - z) * 1e3);
+  }
+  j["pressure_MPa"] = pressure;
+  j["settlement_mm"] = settlement;
+  json at = json::object();
+  for (double p : r.settlement_pressures) {
+    std::string key = core::str(p / 1e6);
+    at[key] = number_or_null(force_at(pressure, settlement, p / 1e6));
+  }
+  j["settlement_at_MPa"] = at;
+  j["max_pressure_MPa"] = pressure.empty() ? 0.0 : *std::max_element(pressure.begin(), pressure.end());
+  j["final_settlement_mm"] = settlement.empty() ? 0.0 : settlement.back();
+  // Against the state as the load stage began: geogrid layers and particle rotations.
+  if (reference.empty()) return j;
+  std::vector<json> max_disp, max_strain;
+  for (std::size_t k = 0; k < r.geogrid_layers.size(); ++k) {
+    const Selection& sel = named(selections, r.geogrid_layers[k]);
+    double down = -std::numeric_limits<double>::infinity();
+    for (core::Gid g : sel.gids) {
+      const double* a = find_pose(reference, g);
+      const double* b = find_pose(end.poses, g);
+      if (a && b) down = std::max(down, a[3] - b[3]);
+    }
+    max_disp.push_back(number_or_null(down * 1e3));
+    max_strain.push_back(number_or_null(end.layer_strain[k]));
+  }
+  j["geogrid_max_displacement_mm"] = max_disp;
+  j["geogrid_max_strain"] = max_strain;
+  // Rotation of each soil body since the reference: the angle of q_end q_ref^-1.
+  std::array<std::int64_t, 3> classes{0, 0, 0};
+  for (core::Gid g : named(selections, r.soil).gids) {
+    const double* a = find_pose(reference, g);
+    const double* b = find_pose(end.poses, g);
+    if (!a || !b) continue;
+    const core::Quat rel = quat_of(b) * quat_of(a).conjugate();
+    const double deg = 2.0 * std::acos(std::min(1.0, std::fabs(rel.w()))) * 180.0 / std::numbers::pi;
+    ++classes[deg < 0.2 ? 0 : deg <= 1.0 ? 1 : 2];
+  }
+  const double n = static_cast<double>(classes[0] + classes[1] + classes[2]);
+  j["rotation_class_fraction"] = n > 0 ? json{classes[0] / n, classes[1] / n, classes[2] / n} : json(nullptr);
+  j["rotation_class_count"] = classes;
+  j["rotation_class_limits_deg"] = {0.2, 1.0};
+  return j;
+}
+
+void write_footing_curve(const std::filesystem::path& out, const json& report) {
+  if (!report.contains("pressure_MPa")) return;
+  std::ofstream f(out / "report_curve.csv.partial");
+  f << "pressure_MPa,settlement_mm\n";
+  f.precision(10);
+  for (std::size_t i = 0; i < report["pressure_MPa"].size(); ++i)
+    f << report["pressure_MPa"][i].get<double>() << "," << report["settlement_mm"][i].get<double>() << "\n";
+  f.close();
+  std::filesystem::rename(out / "report_curve.csv.partial", out / "report_curve.csv");
+}
+
+}  // namespace dem::cases
