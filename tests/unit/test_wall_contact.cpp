@@ -74,3 +74,46 @@ TEST_CASE("a moving plane wall pushes a sphere and reports the reaction", "[unit
   CHECK(max_reaction > 0.0);
   CHECK(s.state.walls[0].force.norm() == 0.0);  // separated by now
 }
+
+TEST_CASE("density scaling: gravity pulls on the true mass, the inertia is scaled", "[unit][wall]") {
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.32);
+  mat.local_damping = 0.7;
+  mat.mass_scale = 100.0;
+  Scenario s(mat);
+  const double r = 0.0085;
+  s.add_sphere(Vec3(0, 0, r + 1e-4), r);
+  s.add_sphere(Vec3(1.0, 0, 0.5), r);  // free, far from the wall
+  s.add_plane(Vec3::Zero(), Vec3::UnitZ());
+  const double true_mass = s.state.bodies.mass[0];
+  for (std::size_t b = 0; b < 2; ++b) {  // the case builder makes bodies of rho * mass_scale
+    s.state.bodies.mass[b] *= 100.0;
+    s.state.bodies.inertia[b] *= 100.0;
+  }
+  s.state.gravity = Vec3(0, 0, -9.81);
+  s.state.local_damping_override = 0.0;  // damping would slow the free fall
+  s.set_dt(5e-6);
+  s.start();
+  s.step(2000);
+  // Free fall at g / mass_scale: a heavier inertia, the true weight.
+  const std::size_t free_body = s.index_of(2);
+  CHECK(s.state.bodies.v[free_body].z() == Approx(-9.81 / 100.0 * s.state.time).epsilon(1e-6));
+  s.state.local_damping_override = 0.7;
+  s.step(400000);
+  CHECK(s.state.walls[0].force.z() == Approx(-true_mass * 9.81).epsilon(1e-9));
+}
+
+TEST_CASE("an inactive wall touches nothing", "[unit][wall]") {
+  auto mat = dem::testing::test_material(318e6, 1.5, 0.32);
+  Scenario s(mat);
+  const double r = 0.0085;
+  s.add_sphere(Vec3(0, 0, r + 1e-4), r, Vec3(0, 0, -0.5));
+  dem::core::Wall& w = s.add_plane(Vec3::Zero(), Vec3::UnitZ());
+  w.active = false;
+  s.set_dt(1e-6);
+  s.start();
+  s.step(40000);  // 20 mm: through the plane's place
+  CHECK(s.state.bodies.v[0].z() == Approx(-0.5).epsilon(1e-12));  // no gravity, nothing hit
+  CHECK(s.state.bodies.x[0].z() < -r);                           // through the plane
+  CHECK(s.state.walls[0].force.norm() == 0.0);
+  CHECK(s.state.wall_contacts.size() == 0);
+}
