@@ -3,6 +3,8 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <filesystem>
 
@@ -129,6 +131,20 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
     if (static_cast<int>(row.size()) != width)
       throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
                            row.size(), " values, this case's have ", width));
+  // Masses come from the checkpoint: a config whose density or mass_scale differs would pull
+  // with one weight and move with another (allowed config changes must not touch them).
+  const core::BodyStore& bd = p.state.bodies;
+  for (std::size_t b = 0; b < bd.size(); ++b) {
+    const double rho = p.state.materials[bd.material[b]].inertial_density();
+    const double r = bd.scale[b];
+    const double expected = bd.tmpl[b] == core::kSphereTemplate
+                                ? rho * 4.0 / 3.0 * std::numbers::pi * r * r * r
+                                : core::body_mass(p.state.templates[bd.tmpl[b]], rho, r).mass;
+    if (std::fabs(bd.mass[b] - expected) > 1e-9 * expected)
+      throw InputError(str("checkpoint ", p.checkpoint.string(), ": body ", bd.gid[b], " has mass ",
+                           bd.mass[b], " kg, its material gives ", expected,
+                           " kg: a restart cannot change a density or mass_scale"));
+  }
   p.restarted = true;
 }
 

@@ -83,6 +83,8 @@ expect bad_stage "is at stage 0 'press'" "$work/bad_stage.h5"
 mutate walls 'f["walls"].attrs["names"] = np.bytes_("floor\nlid")'
 expect other_walls "holds walls [floor, lid]" "$work/walls.h5"
 expect config_changed "written with config hash" "$good" --set materials.0.friction=0.4
+expect mass_changed "a restart cannot change a density or mass_scale" "$good" --allow-config-change --set materials.0.mass_scale=50
+expect density_changed "a restart cannot change a density or mass_scale" "$good" --allow-config-change --set materials.1.density=2000.0
 rm -rf "$work/fresh"
 rc=0
 mpirun -np 1 "$dem" run "$config" --out "$work/fresh" --quiet --restart latest > "$work/latest.log" 2>&1 || rc=$?
