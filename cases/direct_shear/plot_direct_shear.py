@@ -8,7 +8,7 @@ and run) and OUT_PREFIX_fig7.png (peak and residual shear stress against normal 
 Mohr-Coulomb lines through the origin whose angles are phi_peak_deg and phi_residual_deg).
 Each RUN_DIR holds the summary.json of a `dem run` of a direct_shear case.
 """
-import json
+import os
 import math
 import sys
 
@@ -17,28 +17,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from plotting import finish, read_runs  # noqa: E402
+
 PAPER = {"normal": [25, 50, 75], "peak": [36, 67, 102], "phi_peak": 53.0, "phi_residual": 36.0}
 
 
-def finish(fig, ax, xlabel, ylabel, title, path):
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-
-
 def main(argv):
-    if len(argv) < 3:
-        sys.exit(__doc__)
-    prefix, runs = argv[1], []
-    for spec in argv[2:]:
-        folder, _, label = spec.partition("=")
-        with open(f"{folder}/summary.json") as f:
-            s = json.load(f)
-        runs.append((label or s["case"], s["report"]))
+    prefix, read = read_runs(argv, __doc__)
+    runs = [(label or s["case"], s["report"]) for _, label, s in read]
     styles = ["-", "--", ":", "-."]
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     for k, (label, r) in enumerate(runs):

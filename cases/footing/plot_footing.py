@@ -10,7 +10,7 @@ the snapshot written as the load stage began and the final one). Each RUN_DIR ho
 summary.json and snapshots of a `dem run` of a footing case.
 """
 import glob
-import json
+import os
 import sys
 
 import h5py
@@ -19,6 +19,9 @@ import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from plotting import finish, read_runs  # noqa: E402
 
 GRID_RADIUS = 0.002  # the geogrid particles (cases/footing/make_case.py)
 
@@ -55,25 +58,14 @@ def sheet_fall(folder, summary):
 
 
 def main(argv):
-    if len(argv) < 3:
-        sys.exit(__doc__)
-    prefix, runs = argv[1], []
-    for spec in argv[2:]:
-        folder, _, label = spec.partition("=")
-        with open(f"{folder}/summary.json") as f:
-            s = json.load(f)
-        runs.append((folder, label or f"N = {s['geogrid_layers']}, {s['particles']}", s))
+    prefix, read = read_runs(argv, __doc__)
+    runs = [(folder, label or f"N = {s['geogrid_layers']}, {s['particles']}", s) for folder, label, s in read]
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for _, label, s in runs:
         ax.plot(s["pressure_MPa"], s["settlement_mm"], label=label)
     ax.invert_yaxis()
-    ax.set_xlabel("footing pressure (MPa)")
-    ax.set_ylabel("settlement (mm)")
-    ax.set_title("Load-settlement (Fig 14)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(f"{prefix}_fig14.png", dpi=130)
+    finish(fig, ax, "footing pressure (MPa)", "settlement (mm)", "Load-settlement (Fig 14)",
+           f"{prefix}_fig14.png")
     for folder, label, s in runs:
         if s["geogrid_layers"] == 0:
             continue
