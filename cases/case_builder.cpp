@@ -195,9 +195,9 @@ void bond_touching(core::State& s, int model, double gap, core::Gid first, core:
 
 }  // namespace
 
-bool wall_active_in_stage(const io::CaseConfig& c, std::size_t stage, std::size_t wall) {
+bool wall_active_in_stage(const io::CaseConfig& c, int stage, std::size_t wall) {
   bool active = c.walls[wall].active;
-  for (std::size_t k = 0; k <= stage && k < c.stages.size(); ++k)
+  for (std::size_t k = 0; static_cast<int>(k) <= stage && k < c.stages.size(); ++k)
     if (const auto it = c.stages[k].wall_active.find(c.walls[wall].name); it != c.stages[k].wall_active.end())
       active = it->second;
   return active;
@@ -218,15 +218,11 @@ std::vector<PendingGroup> hold_back_groups(core::State& s, const io::CaseConfig&
     out.push_back({c.bodies[k].insert_stage, {}, {}});
   }
   if (out.empty()) return out;
-  std::vector<std::vector<std::size_t>> taken(out.size());
-  for (std::size_t b = 0; b < s.bodies.size(); ++b)
-    (group_of[b] < 0 ? keep : taken[group_of[b]]).push_back(b);
-  for (std::size_t p = 0; p < out.size(); ++p) {
-    core::BodyStore copy = s.bodies;
-    copy.permute(taken[p]);
-    copy.n_owned = copy.size();
-    out[p].bodies = std::move(copy);
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    if (group_of[b] < 0) keep.push_back(b);
+    else out[group_of[b]].bodies.append_from(s.bodies, b);
   }
+  for (PendingGroup& g : out) g.bodies.n_owned = g.bodies.size();
   s.bodies.permute(keep);
   std::vector<core::Bond> kept;
   for (const core::Bond& bond : s.bonds.bonds) {
@@ -253,18 +249,8 @@ void insert_group(core::State& s, const PendingGroup& group, bool root) {
   s.wall_contacts = core::WallContactList{};
   core::BodyStore& bd = s.bodies;
   bd.resize(bd.n_owned);  // ghosts are made again by the rebuild
-  if (root) {
-    const core::BodyStore& in = group.bodies;
-    const std::size_t n0 = bd.size();
-    bd.resize(n0 + in.size());
-    for (std::size_t k = 0; k < in.size(); ++k) {
-      const std::size_t b = n0 + k;
-      bd.gid[b] = in.gid[k], bd.x[b] = in.x[k], bd.q[b] = in.q[k], bd.v[b] = in.v[k];
-      bd.w[b] = in.w[k], bd.angmom[b] = in.angmom[k], bd.mass[b] = in.mass[k];
-      bd.inertia[b] = in.inertia[k], bd.scale[b] = in.scale[k], bd.tmpl[b] = in.tmpl[k];
-      bd.material[b] = in.material[k], bd.dof[b] = in.dof[k];
-    }
-  }
+  if (root)
+    for (std::size_t k = 0; k < group.bodies.size(); ++k) bd.append_from(group.bodies, k);
   bd.n_owned = bd.size();
   s.bonds.bonds.insert(s.bonds.bonds.end(), group.bonds.begin(), group.bonds.end());
   core::layout_pebbles(s.pebbles, bd, s.templates);

@@ -46,8 +46,8 @@ core::State build_state(const io::CaseConfig& config, BuildOutputs* out = nullpt
 // bodies). Contact histories are kept; the lists are rebuilt at the next step.
 void insert_group(core::State& state, const PendingGroup& group, bool root);
 // Whether wall w is active during stage k: the last of stages 0..k that switches it, else its
-// [[walls]] value (so a restart in any stage finds it without a checkpoint).
-bool wall_active_in_stage(const io::CaseConfig& config, std::size_t stage, std::size_t wall);
+// [[walls]] value (k < 0: before the first stage), so a restart finds it without a checkpoint.
+bool wall_active_in_stage(const io::CaseConfig& config, int stage, std::size_t wall);
 // The template id of a replacement and its match rule (the name was checked by the reader).
 int template_id(const core::State& state, const std::string& name);
 core::ClumpMatch clump_match(const io::ClumpReplacement& r);

@@ -22,12 +22,6 @@ bool in_report(const io::ReportConfig& r, const Selection& sel) {
          std::find(r.geogrid_layers.begin(), r.geogrid_layers.end(), sel.name) != r.geogrid_layers.end();
 }
 
-const Selection& named(const std::vector<Selection>& selections, const std::string& name) {
-  for (const Selection& s : selections)
-    if (s.name == name) return s;
-  throw core::InvariantError(core::str("no selection '", name, "'"));
-}
-
 // Pose rows by gid (rows sorted by gid).
 const double* find_pose(const std::vector<double>& poses, core::Gid g) {
   std::size_t lo = 0, hi = poses.size() / kPose;
@@ -74,7 +68,7 @@ FootingEnd footing_end(const io::CaseConfig& c, const std::vector<Selection>& se
   const core::PebbleStore& pb = s.pebbles;
   const core::BondList& bl = s.bonds;
   for (const std::string& layer : c.report.geogrid_layers) {
-    const Selection& sel = named(selections, layer);
+    const Selection& sel = selections[selection_index(selections, layer)];
     double strain = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < bl.size() && bl.pebble1.size() == bl.size(); ++k) {
       const int i = bl.pebble1[k], j = bl.pebble2[k];
@@ -94,9 +88,7 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
                     const std::vector<std::vector<double>>& rows, const std::vector<double>& reference,
                     const FootingEnd& end) {
   const io::ReportConfig& r = c.report;
-  int w = -1;
-  for (std::size_t k = 0; k < s.walls.size(); ++k)
-    if (s.walls[k].name == r.footing) w = static_cast<int>(k);
+  const int w = wall_index(s, r.footing);
   json j;
   j["geogrid_layers"] = r.geogrid_layers.size();
   bool clumps = false;
@@ -131,7 +123,7 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
   if (reference.empty()) return j;
   std::vector<json> max_disp, max_strain;
   for (std::size_t k = 0; k < r.geogrid_layers.size(); ++k) {
-    const Selection& sel = named(selections, r.geogrid_layers[k]);
+    const Selection& sel = selections[selection_index(selections, r.geogrid_layers[k])];
     double down = -std::numeric_limits<double>::infinity();
     for (core::Gid g : sel.gids) {
       const double* a = find_pose(reference, g);
@@ -145,7 +137,7 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
   j["geogrid_max_strain"] = max_strain;
   // Rotation of each soil body since the reference: the angle of q_end q_ref^-1.
   std::array<std::int64_t, 3> classes{0, 0, 0};
-  for (core::Gid g : named(selections, r.soil).gids) {
+  for (core::Gid g : selections[selection_index(selections, r.soil)].gids) {
     const double* a = find_pose(reference, g);
     const double* b = find_pose(end.poses, g);
     if (!a || !b) continue;

@@ -5,9 +5,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cases/case_builder.hpp"
 #include "cases/report_rows.hpp"
 
 namespace dem::cases {
+
+inline int selection_index(const std::vector<Selection>& selections, const std::string& name) {
+  for (std::size_t k = 0; k < selections.size(); ++k)
+    if (selections[k].name == name) return static_cast<int>(k);
+  throw core::InvariantError(core::str("no selection '", name, "'"));
+}
+
+inline int wall_index(const core::State& s, const std::string& name) {
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (s.walls[w].name == name) return static_cast<int>(w);
+  throw core::InvariantError(core::str("no wall '", name, "'"));
+}
 
 // Force where the curve first reaches strain e (linear interpolation); NaN if it never does.
 inline double force_at(const std::vector<double>& strain, const std::vector<double>& force, double e) {

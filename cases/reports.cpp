@@ -14,18 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-int selection_index(const std::vector<Selection>& selections, const std::string& name) {
-  for (std::size_t k = 0; k < selections.size(); ++k)
-    if (selections[k].name == name) return static_cast<int>(k);
-  throw core::InvariantError(core::str("no selection '", name, "'"));
-}
-
-int wall_index(const core::State& s, const std::string& name) {
-  for (std::size_t w = 0; w < s.walls.size(); ++w)
-    if (s.walls[w].name == name) return static_cast<int>(w);
-  throw core::InvariantError(core::str("no wall '", name, "'"));
-}
-
 // Least-squares slope of y on x over [first, last); NaN for fewer than 2 distinct points.
 double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
              std::size_t last) {

@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <filesystem>
 
@@ -89,8 +88,6 @@ struct Prepared {
   core::State state;
   std::unique_ptr<core::Halo> halo;
   BuildOutputs built;  // templates, selections, groups held back, group gids
-  std::vector<TemplateReport>& templates = built.templates;
-  std::vector<Selection>& selections = built.selections;
   std::filesystem::path out;
   bool restarted = false;
   std::filesystem::path checkpoint;  // the file restarted from
@@ -111,12 +108,12 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   p.progress = io::read_checkpoint(p.checkpoint, expect, p.state, reference, p.warnings);
   p.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<std::string> names;
-  for (const Selection& sel : p.selections) names.push_back(sel.name);
+  for (const Selection& sel : p.built.selections) names.push_back(sel.name);
   if (names != p.progress.selection_names)
     throw InputError(str("checkpoint ", p.checkpoint.string(),
                          ": its selections differ from the config's"));
-  for (std::size_t k = 0; k < p.selections.size(); ++k)
-    p.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
+  for (std::size_t k = 0; k < p.built.selections.size(); ++k)
+    p.built.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
                                 p.progress.selection_gids[k].end());
   try {
     if (!nlohmann::json::parse(p.progress.report_events).is_array())
@@ -126,7 +123,7 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
     throw InputError(str("checkpoint ", p.checkpoint.string(),
                          ": /case attribute report_events is not JSON (", e.what(), ")"));
   }
-  const int width = report_row_layout(p.state, p.selections).width();
+  const int width = report_row_layout(p.state, p.built.selections).width();
   for (const auto& row : p.progress.report_rows)
     if (static_cast<int>(row.size()) != width)
       throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
@@ -136,10 +133,7 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   const core::BodyStore& bd = p.state.bodies;
   for (std::size_t b = 0; b < bd.size(); ++b) {
     const double rho = p.state.materials[bd.material[b]].inertial_density();
-    const double r = bd.scale[b];
-    const double expected = bd.tmpl[b] == core::kSphereTemplate
-                                ? rho * 4.0 / 3.0 * std::numbers::pi * r * r * r
-                                : core::body_mass(p.state.templates[bd.tmpl[b]], rho, r).mass;
+    const double expected = core::body_mass(p.state.templates[bd.tmpl[b]], rho, bd.scale[b]).mass;
     if (std::fabs(bd.mass[b] - expected) > 1e-9 * expected)
       throw InputError(str("checkpoint ", p.checkpoint.string(), ": body ", bd.gid[b], " has mass ",
                            bd.mass[b], " kg, its material gives ", expected,
@@ -165,8 +159,7 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
     // Walls switched by the stages so far, before the first lists are made (a switch later
     // would force a rebuild, and a new time step, that the uninterrupted run did not have).
     for (std::size_t w = 0; w < p.state.walls.size(); ++w)
-      p.state.walls[w].active = begun < 0 ? p.config.walls[w].active
-                                          : wall_active_in_stage(p.config, static_cast<std::size_t>(begun), w);
+      p.state.walls[w].active = wall_active_in_stage(p.config, begun, w);
   }
   p.halo = make_halo(comm, col, p.config, p.state, p.built.pending, p.restarted ? p.state.skin : 0.0);
   if (p.restarted) {
@@ -234,7 +227,7 @@ void check_case(const RunOptions& o, MPI_Comm comm) {
   if (col.rank() == 0) {
     std::printf("%s: valid\n", o.config_path.c_str());
     nlohmann::json j = resolved_parameters(p.config, p.state, bodies);
-    j["templates"] = templates_json(p.templates);
+    j["templates"] = templates_json(p.built.templates);
     std::printf("%s\n", j.dump(2).c_str());
   }
 }
@@ -255,7 +248,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   MPI_Barrier(comm);
 
   io::SeriesWriter series;
-  const std::vector<std::string> columns = series_columns(p.state, p.selections);
+  const std::vector<std::string> columns = series_columns(p.state, p.built.selections);
   if (p.restarted) {
     const std::string note = series.resume(out / "series.csv", columns, root, p.state.step);
     if (root && !note.empty()) std::fprintf(stderr, "dem: warning: %s\n", note.c_str());
@@ -272,7 +265,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   core::StageTimers timers;
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
-                 p.selections, {}, {}, &checkpoints, {}, 0.0, 1, &p.built.pending,
+                 p.built.selections, {}, {}, &checkpoints, {}, 0.0, 1, &p.built.pending,
                  &p.built.group_gids, {}};
   if (p.restarted) {
     run.report_rows = p.progress.report_rows;
@@ -302,7 +295,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
                 static_cast<long long>(p.progress.stage), p.progress.stage_name.c_str(),
                 static_cast<long long>(p.progress.stage_steps), static_cast<long long>(run.jobs));
   if (run.verbose && !p.restarted)
-    for (const TemplateReport& r : p.templates)
+    for (const TemplateReport& r : p.built.templates)
       std::printf("template %s (%s): %d pebbles, union/mass volume %.4f, max surface deviation "
                   "%.3g of the equivalent radius, built in %.2f s\n",
                   r.name.c_str(), r.source.c_str(), r.pebbles, r.union_volume / r.mass_volume,
@@ -346,12 +339,12 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   nlohmann::json summary = make_summary(p.config, p.state, run.completed, timers, col,
                                         wall_seconds, rss_kb, halo.stats());
   summary["jobs"] = run.jobs;
-  summary["templates"] = templates_json(p.templates);
+  summary["templates"] = templates_json(p.built.templates);
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
     FootingEnd footing;
-    if (p.config.report.kind == "footing") footing = footing_end(p.config, p.selections, p.state, col);
-    const nlohmann::json report = make_report(p.config, p.selections, p.state, run.report_rows,
+    if (p.config.report.kind == "footing") footing = footing_end(p.config, p.built.selections, p.state, col);
+    const nlohmann::json report = make_report(p.config, p.built.selections, p.state, run.report_rows,
                                               run.fabric_events, run.report_reference, &footing);
     summary["report"] = report;
     for (const auto& [key, value] : report.items())

@@ -37,7 +37,7 @@ void apply_stage_settings(RunContext& run, std::size_t index) {
       s.servos[w] = it->second;
   s.wall_reactions_every_step = false;
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
-    const bool active = wall_active_in_stage(run.config, index, w);
+    const bool active = wall_active_in_stage(run.config, static_cast<int>(index), w);
     if (active != s.walls[w].active) s.force_rebuild = true;  // its contacts appear or go
     s.walls[w].active = active;
   }

@@ -44,6 +44,17 @@ std::size_t BodyStore::append(Gid id, const Vec3& pos, double mass_, const Vec3&
   return i;
 }
 
+std::size_t BodyStore::append_from(const BodyStore& o, std::size_t k) {
+  const std::size_t i = size();
+  resize(i + 1);
+  gid[i] = o.gid[k], x[i] = o.x[k], q[i] = o.q[k], v[i] = o.v[k], w[i] = o.w[k];
+  angmom[i] = o.angmom[k], f[i] = o.f[k], t[i] = o.t[k];
+  f_applied[i] = o.f_applied[k], t_applied[i] = o.t_applied[k];
+  mass[i] = o.mass[k], inertia[i] = o.inertia[k], scale[i] = o.scale[k];
+  tmpl[i] = o.tmpl[k], material[i] = o.material[k], dof[i] = o.dof[k];
+  return i;
+}
+
 void BodyStore::permute(const std::vector<std::size_t>& order) {
   permute_one(gid, order);
   permute_one(x, order);

@@ -46,6 +46,8 @@ struct BodyStore {
   // Appends a body at rest; returns its index.
   std::size_t append(Gid id, const Vec3& pos, double mass_, const Vec3& inertia_, double scale_,
                      int tmpl_, int material_);
+  // Appends a copy of body k of another store (all its state); returns its index.
+  std::size_t append_from(const BodyStore& other, std::size_t k);
   // Reorders every array by new_of_old-inverse: body new_index takes old index order[new_index].
   void permute(const std::vector<std::size_t>& order);
 };

@@ -1,5 +1,7 @@
 #include "core/forces.hpp"
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -170,6 +172,8 @@ void gather_forces(State& s) {
   BodyStore& bd = s.bodies;
   const PairList& pl = s.pairs;
   const WallContactList& wl = s.wall_contacts;
+  const bool scaled = std::any_of(s.materials.begin(), s.materials.end(),
+                                  [](const Material& m) { return m.mass_scale != 1.0; });
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     const Vec3 xb = bd.x[b];
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -212,7 +216,8 @@ void gather_forces(State& s) {
       }
     }
     // Gravity on the true mass (a density-scaled body moves with mass x mass_scale).
-    bd.f[b] = f + (bd.mass[b] / s.materials[bd.material[b]].mass_scale) * s.gravity + bd.f_applied[b];
+    const double weight_mass = scaled ? bd.mass[b] / s.materials[bd.material[b]].mass_scale : bd.mass[b];
+    bd.f[b] = f + weight_mass * s.gravity + bd.f_applied[b];
     bd.t[b] = t + bd.t_applied[b];
   }
 }
