@@ -330,11 +330,15 @@ for _grids in range(4):
                           Lx=1.5, Ly=0.91, H=0.9, layer=0.05, radius=0.011325, footing=0.152,
                           grids=_grids, particles=_particles, velocity=0.05, near=0.3))
 
-# Resolution ladder (N = 1, clumps): particles 1.5 and 2 times the paper's, the same box.
-for _factor in (1.5, 2.0):
-    CASES.append(dict(COMMON, name=f"footing_quarter_n1_clumps_d{round(22.65 * _factor)}", quarter=True,
-                      Lx=0.75, Ly=0.455, H=0.9, layer=0.05, radius=0.011325 * _factor,
-                      footing=0.076, grids=1, particles="clumps", velocity=0.05, near=0.3))
+# Resolution ladder (N = 1, clumps): particles 1.5 and 2 times the paper's, the same box; at twice
+# the size (45 mm, 8 times fewer bodies) the whole N = 0..3 x spheres/clumps set, which runs here.
+for _factor, _sets in ((1.5, [(1, "clumps")]),
+                       (2.0, [(g, pt) for g in range(4) for pt in ("clumps", "spheres")])):
+    for _grids, _particles in _sets:
+        CASES.append(dict(COMMON, name=f"footing_quarter_n{_grids}_{_particles}_d{round(22.65 * _factor)}",
+                          quarter=True, Lx=0.75, Ly=0.455, H=0.9, layer=0.05,
+                          radius=0.011325 * _factor, footing=0.076, grids=_grids,
+                          particles=_particles, velocity=0.05, near=0.3))
 
 if __name__ == "__main__":
     for case in CASES:

@@ -40,9 +40,9 @@ set_tests_properties(regression_direct_shear_mini PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 # The footing mini case (cases/footing/mini.toml): undercompaction layers, a geogrid sheet, the
-# footing loaded; physics and report checks, and the Fig 14 / Fig 16 plots.
+# footing loaded; physics and report checks, and the Fig 14-18 plots.
 add_test(NAME regression_footing_mini
-         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini")
+         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_sections.py footing_mini/plot footing_mini --depth 0.15 && ls footing_mini/plot_fig14.png footing_mini/plot_fig15.png footing_mini/plot_fig16.png footing_mini/plot_fig17.png footing_mini/plot_fig18.png")
 set_tests_properties(regression_footing_mini PROPERTIES
   LABELS regression
   TIMEOUT 900

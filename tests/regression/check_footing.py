@@ -9,6 +9,7 @@ load-settlement response (cases/footing/REPORT.md).
 """
 import csv
 import json
+import os
 import sys
 
 # mini.toml, recorded 2026-12-16 (REPORT.md): the largest footing pressure over the 24 mm.
@@ -16,6 +17,9 @@ REFERENCE_PRESSURE_MPA = 0.460
 PRESSURE_BAND = 0.25           # the coarse bed is noisy: a change by more than 25% is a regression
 
 from checks import check, finish  # noqa: E402 (tests/regression/checks.py)
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../cases/footing"))
+from footing_runs import clump_rotations_deg, load_snapshots  # noqa: E402
 
 
 run = sys.argv[1]
@@ -61,6 +65,16 @@ check(len(disp) == 1 and 0.0 < disp[0] < d[-1] + 5.0,
 check(len(strain) == 1 and 0.0 < strain[0] < 0.1, f"largest sheet bond strain {strain[0]:.4f} in (0, 0.1)")
 f = s["rotation_class_fraction"]
 check(abs(sum(f) - 1.0) < 1e-12 and sum(s["rotation_class_count"]) > 200, f"rotation classes {f} sum to 1")
+# The same classes from the snapshots, by another route: each clump's turn fitted to its pebble
+# centres (Kabsch; the plot scripts' footing_runs.py) instead of the report's quaternions. In
+# the mini the near-footing selection holds every clump.
+start, end = load_snapshots(run, s)
+_, _, angle = clump_rotations_deg(start, end)
+edges = [0.0] + s["rotation_class_limits_deg"] + [1e9]
+counts = [int(((angle >= a) & (angle < b)).sum()) for a, b in zip(edges, edges[1:])]
+near_edge = int(sum((abs(angle - x) < 1e-4).sum() for x in s["rotation_class_limits_deg"]))
+check(sum(abs(a - b) for a, b in zip(counts, s["rotation_class_count"])) <= near_edge,
+      f"rotation classes from the pebbles {counts} = the report's {s['rotation_class_count']}")
 
 check(abs(s["max_pressure_MPa"] / REFERENCE_PRESSURE_MPA - 1.0) < PRESSURE_BAND,
       f"peak pressure {s['max_pressure_MPa']:.3f} MPa within {100 * PRESSURE_BAND:.0f}% of {REFERENCE_PRESSURE_MPA}")
