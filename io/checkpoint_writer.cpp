@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include "io/checkpoint.hpp"
 #include "io/checkpoint_records.hpp"
@@ -44,8 +48,8 @@ std::string joined_lines(const std::vector<std::string>& lines) {
 
 // Sorts records by `less` through an index (records may be a few hundred bytes each).
 template <typename R, typename Less>
-std::vector<R> sorted(std::vector<R> records, Less less) {
-  if (std::is_sorted(records.begin(), records.end(), less)) return records;
+void sort_in_place(std::vector<R>& records, Less less) {
+  if (std::is_sorted(records.begin(), records.end(), less)) return;
   std::vector<std::uint32_t> order(records.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
   std::sort(order.begin(), order.end(),
@@ -63,216 +67,390 @@ std::vector<R> sorted(std::vector<R> records, Less less) {
     records[at] = held;
     order[at] = static_cast<std::uint32_t>(at);
   }
-  return records;
 }
 
-// Sends each record to the rank that writes its range of global ids (rank r: gids in
-// [r (g+1) / P, (r+1) (g+1) / P) for the largest gid g), then sorts them there by `less`. One
-// send array in destination order and the result array are all the memory it takes (fresh
-// pages cost more than the copies); records travel as a contiguous MPI type of their size.
-template <typename R, typename GidOf, typename Less>
-std::vector<R> route_to_writer(MPI_Comm comm, std::vector<R> records, std::int64_t gid_max,
-                               GidOf gid_of, Less less) {
+// The rank that writes a global id: rank r writes gids in [r (g+1) / P, (r+1) (g+1) / P) for the
+// largest gid g, so the file is sorted by gid whatever the rank count.
+struct WriterOf {
+  std::int64_t gid_max = 0;
   int size = 1;
-  h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
-  if (size == 1) return sorted(std::move(records), less);
-  const auto span = static_cast<__int128>(gid_max) + 1;
-  std::vector<int> dest(records.size());
-  std::vector<int> send_count(size, 0), recv_count(size, 0), send_at(size, 0), recv_at(size, 0);
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    dest[i] = static_cast<int>(static_cast<__int128>(gid_of(records[i])) * size / span);
-    ++send_count[dest[i]];
+  int operator()(std::int64_t gid) const {
+    return static_cast<int>(static_cast<__int128>(gid) * size /
+                            (static_cast<__int128>(gid_max) + 1));
   }
+};
+
+// Sources: this rank's records of one kind in file order, made from the state on the fly (no
+// array of records: on a VM a fresh page costs more than making a record twice). Each has Record,
+// less(a, b) and visit(f), which calls f(gid, make) for each record in increasing order: gid
+// decides its writer, make() makes it (only where it is needed).
+
+template <typename R>
+bool by_keys(const R& a, const R& b) {
+  return a.key1 != b.key1 ? a.key1 < b.key1 : a.key2 < b.key2;
+}
+
+// Owned bodies in gid order (one index array).
+class BodySource {
+ public:
+  using Record = par::BodyRecord;
+  explicit BodySource(const core::BodyStore& bodies) : bodies_(bodies), order_(bodies.n_owned) {
+    for (std::size_t b = 0; b < order_.size(); ++b) order_[b] = static_cast<std::uint32_t>(b);
+    const auto& gid = bodies.gid;
+    std::sort(order_.begin(), order_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return gid[a] < gid[b]; });
+  }
+  template <typename F>
+  void visit(F&& f) const {
+    for (const std::uint32_t b : order_)
+      f(bodies_.gid[b], [&] { return par::pack_body(bodies_, b); });
+  }
+  static bool less(const Record& a, const Record& b) { return a.gid < b.gid; }
+  // The owned bodies in gid order.
+  const std::vector<std::uint32_t>& order() const { return order_; }
+
+ private:
+  const core::BodyStore& bodies_;
+  std::vector<std::uint32_t> order_;
+};
+
+// Pebbles of owned bodies and their positions at the last rebuild: body by body in gid order,
+// each body's pebbles in index order (their keys, gid << 16 | index, increase so).
+class PebbleSource {
+ public:
+  using Record = PebbleReferenceRecord;
+  PebbleSource(const core::State& s, const std::vector<std::uint32_t>& body_order)
+      : pebbles_(s.pebbles), x_(s.pebble_x_rebuild), body_order_(body_order) {}
+  template <typename F>
+  void visit(F&& f) const {
+    for (const std::uint32_t b : body_order_)
+      for (int i = pebbles_.body_first[b]; i < pebbles_.body_first[b + 1]; ++i)
+        f(pebbles_.key[i] >> 16, [&] {
+          Record r{pebbles_.key[i], {}};
+          put(r.x, x_[i]);
+          return r;
+        });
+  }
+  static bool less(const Record& a, const Record& b) { return a.key < b.key; }
+
+ private:
+  const core::PebbleStore& pebbles_;
+  const std::vector<core::Vec3>& x_;
+  const std::vector<std::uint32_t>& body_order_;
+};
+
+// Records of pebble pairs (key1 < key2), sorted by keys. A pair or bond spanning two ranks is
+// held on both: the owner of its side-1 body writes it.
+template <typename R>
+class PairSource {
+ public:
+  using Record = R;
+  explicit PairSource(const core::State& s) : s_(s) {}
+  static bool less(const R& a, const R& b) { return by_keys(a, b); }
+
+ protected:
+  bool owned(int pebble) const {
+    return static_cast<std::size_t>(s_.pebbles.body[pebble]) < s_.bodies.n_owned;
+  }
+  const core::State& s_;
+};
+
+// Touching pairs in key order (pebbles by key, partners by key: the pair list's CSR order).
+class ContactSource : public PairSource<ContactRecord> {
+ public:
+  using PairSource::PairSource;
+  template <typename F>
+  void visit(F&& f) const {
+    const core::PairList& pl = s_.pairs;
+    const core::PebbleStore& pb = s_.pebbles;
+    for (const int i : pl.key_order) {
+      if (!owned(i)) continue;
+      for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
+        if (pl.touching[p])
+          f(pb.key[i] >> 16, [&] {
+            return to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]], pl.history[p]});
+          });
+    }
+  }
+};
+
+// Bonds, in the bond list's (key) order.
+class BondSource : public PairSource<BondRecord> {
+ public:
+  using PairSource::PairSource;
+  template <typename F>
+  void visit(F&& f) const {
+    const core::BondList& bl = s_.bonds;
+    for (std::size_t k = 0; k < bl.size(); ++k)
+      if (owned(bl.pebble1[k])) f(bl.bonds[k].key1 >> 16, [&] { return to_record(bl.bonds[k]); });
+  }
+};
+
+// Wall contacts (few: the pebbles at walls), kept as sorted records.
+class WallContactSource {
+ public:
+  using Record = WallContactRecord;
+  explicit WallContactSource(const core::State& s) {
+    for (const core::KeyedWallHistory& h : core::save_wall_histories(s.wall_contacts, s.pebbles))
+      records_.push_back(to_record(h));
+    sort_in_place(records_, less);
+  }
+  template <typename F>
+  void visit(F&& f) const {
+    for (const Record& r : records_) f(r.pebble_key >> 16, [&] { return r; });
+  }
+  static bool less(const Record& a, const Record& b) {
+    return a.pebble_key != b.pebble_key ? a.pebble_key < b.pebble_key : a.wall < b.wall;
+  }
+
+ private:
+  std::vector<Record> records_;
+};
+
+// What this rank writes of a kind: records of its source that it keeps (counted) and the
+// records other ranks sent it (sorted).
+template <typename R>
+struct Routed {
+  std::int64_t kept = 0;
+  std::vector<R> received;
+};
+
+// The source's records that another rank writes go there (one MPI_Alltoallv). On one rank
+// nothing moves.
+template <typename Source>
+Routed<typename Source::Record> route(MPI_Comm comm, int rank, const WriterOf& writer_of,
+                                      const Source& source) {
+  using R = typename Source::Record;
+  const int size = writer_of.size;
+  std::vector<int> send_count(size, 0), recv_count(size, 0), send_at(size, 0), recv_at(size, 0);
+  source.visit([&](std::int64_t gid, auto) { ++send_count[writer_of(gid)]; });
+  Routed<R> routed{std::exchange(send_count[rank], 0), {}};
+  if (size == 1) return routed;
   h5::mpi_ok(MPI_Alltoall(send_count.data(), 1, MPI_INT, recv_count.data(), 1, MPI_INT, comm),
              "MPI_Alltoall (checkpoint record counts)");
-  std::int64_t received = 0;
+  std::int64_t sent = 0, received = 0;
   for (int r = 0; r < size; ++r) {
-    if (r > 0) send_at[r] = send_at[r - 1] + send_count[r - 1];
+    send_at[r] = static_cast<int>(sent);
     recv_at[r] = static_cast<int>(received);
+    sent += send_count[r];
     received += recv_count[r];
   }
-  DEM_CHECK(received <= INT32_MAX, "checkpoint: more than 2^31 records for one rank");
-  std::vector<R> send(records.size());
+  DEM_CHECK(received <= INT32_MAX && sent <= INT32_MAX,
+            "checkpoint: more than 2^31 records to route on one rank");
+  std::vector<R> send(static_cast<std::size_t>(sent));
   std::vector<int> next = send_at;
-  for (std::size_t i = 0; i < records.size(); ++i) send[next[dest[i]]++] = records[i];
-  records = {};
-  dest = {};
+  source.visit([&](std::int64_t gid, auto make) {
+    const int to = writer_of(gid);
+    if (to != rank) send[next[to]++] = make();
+  });
   MPI_Datatype type = MPI_DATATYPE_NULL;
   h5::mpi_ok(MPI_Type_contiguous(static_cast<int>(sizeof(R)), MPI_BYTE, &type),
              "MPI_Type_contiguous");
   h5::mpi_ok(MPI_Type_commit(&type), "MPI_Type_commit");
-  std::vector<R> mine(static_cast<std::size_t>(received));
-  const int rc = MPI_Alltoallv(send.data(), send_count.data(), send_at.data(), type, mine.data(),
-                               recv_count.data(), recv_at.data(), type, comm);
+  routed.received.resize(static_cast<std::size_t>(received));
+  const int rc =
+      MPI_Alltoallv(send.data(), send_count.data(), send_at.data(), type, routed.received.data(),
+                    recv_count.data(), recv_at.data(), type, comm);
   MPI_Type_free(&type);
   h5::mpi_ok(rc, "MPI_Alltoallv (checkpoint records)");
   send = {};
-  return sorted(std::move(mine), less);
+  sort_in_place(routed.received, Source::less);
+  return routed;
 }
 
-// Gathers records on rank 0 (replicated logs written once).
-template <typename R>
-std::vector<R> gather_on_root(MPI_Comm comm, const std::vector<R>& records) {
-  int size = 1;
-  h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
-  std::vector<std::vector<R>> out(size);
-  out[0] = records;
-  std::int64_t bytes = 0, messages = 0;
-  return par::exchange(comm, MPI_COMM_NULL, {}, out, nullptr, &bytes, &messages);
-}
-
-// Writes one column of a record set: width values per record taken by get(record, out).
-class GroupWriter {
+// A source made of given sorted records (the replicated bond-break log, on rank 0).
+template <typename R, bool (*Less)(const R&, const R&)>
+class GivenSource {
  public:
-  GroupWriter(MPI_Comm comm, hid_t file, hid_t transfer, const std::string& name,
-              std::int64_t local, std::vector<double>& scratch)
-      : group_(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-               "H5Gcreate2 " + name),
-        transfer_(transfer),
-        name_(name),
-        slab_(h5::find_slab(comm, local)),
-        scratch_(scratch) {}
-
-  // The column goes through one buffer reused by every column of the file: fresh large
-  // allocations cost a page fault per 4 KiB, more than the write itself.
-  template <typename T, typename R, typename Get>
-  void column(const char* name, Type type, int width, const std::vector<R>& records, Get get) {
-    const std::size_t bytes = records.size() * width * sizeof(T);
-    if (scratch_.size() * sizeof(double) < bytes) scratch_.resize(bytes / sizeof(double) + 1);
-    T* values = reinterpret_cast<T*>(scratch_.data());
-    for (std::size_t i = 0; i < records.size(); ++i) get(records[i], values + i * width);
-    h5::write_slab(group_.get(), transfer_, name, type, width, values, slab_);
+  using Record = R;
+  explicit GivenSource(std::vector<R> records) : records_(std::move(records)) {}
+  template <typename F>
+  void visit(F&& f) const {
+    for (const R& r : records_) f(std::int64_t{0}, [&] { return r; });
   }
-  hid_t get() const { return group_.get(); }
-  void close() { group_.close("H5Gclose " + name_); }
+  static bool less(const R& a, const R& b) { return Less(a, b); }
+  std::int64_t size() const { return static_cast<std::int64_t>(records_.size()); }
 
  private:
-  Handle group_;
-  hid_t transfer_;
-  std::string name_;
-  Slab slab_;
-  std::vector<double>& scratch_;
+  std::vector<R> records_;
 };
 
-void copy3(double* out, const double* in) { std::copy(in, in + 3, out); }
-
-void write_bodies(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<par::BodyRecord>& rs,
-                  std::vector<double>& scratch) {
-  using R = par::BodyRecord;
-  GroupWriter g(comm, file, xfer, "bodies", static_cast<std::int64_t>(rs.size()), scratch);
-  g.column<std::int64_t>("gid", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.gid; });
-  g.column<double>("x", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.x); });
-  g.column<double>("q", Type::kFloat64, 4, rs,
-                   [](const R& r, double* o) { std::copy(r.q, r.q + 4, o); });
-  g.column<double>("v", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.v); });
-  g.column<double>("w", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.w); });
-  g.column<double>("angmom", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.angmom); });
-  g.column<double>("inertia", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.inertia); });
-  g.column<double>("f_applied", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.f_applied); });
-  g.column<double>("t_applied", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.t_applied); });
-  g.column<double>("mass", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.mass; });
-  g.column<double>("scale", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.scale; });
-  g.column<std::int32_t>("template", Type::kInt32, 1, rs,
-                         [](const R& r, std::int32_t* o) { *o = r.tmpl; });
-  g.column<std::int32_t>("material", Type::kInt32, 1, rs,
-                         [](const R& r, std::int32_t* o) { *o = r.material; });
-  g.column<std::uint8_t>("dof", Type::kUint8, 1, rs,
-                         [](const R& r, std::uint8_t* o) { *o = r.dof; });
-  g.close();
+template <typename T>
+constexpr Type h5_type() {
+  if constexpr (std::is_same_v<T, double>)
+    return Type::kFloat64;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return Type::kInt64;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return Type::kInt32;
+  else {
+    static_assert(std::is_same_v<T, std::uint8_t>, "no HDF5 type for this column");
+    return Type::kUint8;
+  }
 }
 
-void write_pebble_reference(MPI_Comm comm, hid_t file, hid_t xfer,
-                            const std::vector<PebbleReferenceRecord>& rs,
-                            std::vector<double>& scratch) {
-  using R = PebbleReferenceRecord;
-  GroupWriter g(comm, file, xfer, "pebble_reference", static_cast<std::int64_t>(rs.size()),
-                scratch);
-  g.column<std::int64_t>("key", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key; });
-  g.column<double>("x", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.x); });
-  g.close();
+// One dataset of a record kind: fill(records, n, out) writes width values per record.
+template <typename R>
+struct Column {
+  const char* name;
+  Type type;
+  int width;
+  std::size_t value_bytes;
+  std::function<void(const R* records, std::size_t n, void* out)> fill;
+};
+
+template <typename T, typename R, typename Get>
+Column<R> column(const char* name, int width, Get get) {
+  return {name, h5_type<T>(), width, sizeof(T),
+          [get, width](const R* records, std::size_t n, void* out) {
+            T* values = static_cast<T*>(out);
+            for (std::size_t i = 0; i < n; ++i) get(records[i], values + i * width);
+          }};
 }
 
-void write_contacts(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<ContactRecord>& rs,
-                    std::vector<double>& scratch) {
-  using R = ContactRecord;
-  GroupWriter g(comm, file, xfer, "contacts", static_cast<std::int64_t>(rs.size()), scratch);
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key2; });
-  g.column<double>("fs", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.fs); });
-  g.column<double>("fn", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.fn; });
-  g.column<std::uint8_t>("flags", Type::kUint8, 1, rs,
-                         [](const R& r, std::uint8_t* o) { *o = r.flags; });
-  g.close();
+// Columns of record members: a scalar, an array (one row of N), a 2-D array (one row of N × M).
+template <typename R, typename T>
+Column<R> field(const char* name, T R::*member) {
+  return column<T, R>(name, 1, [member](const R& r, T* o) { *o = r.*member; });
+}
+template <typename R, typename T, std::size_t N>
+Column<R> field(const char* name, T (R::*member)[N]) {
+  return column<T, R>(name, N, [member](const R& r, T* o) { std::copy_n(r.*member, N, o); });
+}
+template <typename R, typename T, std::size_t N, std::size_t M>
+Column<R> field(const char* name, T (R::*member)[N][M]) {
+  return column<T, R>(name, N * M,
+                      [member](const R& r, T* o) { std::copy_n(&(r.*member)[0][0], N * M, o); });
 }
 
-void write_wall_contacts(MPI_Comm comm, hid_t file, hid_t xfer,
-                         const std::vector<WallContactRecord>& rs, std::vector<double>& scratch) {
-  using R = WallContactRecord;
-  constexpr int kT = core::kMaxWallTouches;
-  GroupWriter g(comm, file, xfer, "wall_contacts", static_cast<std::int64_t>(rs.size()), scratch);
-  g.column<std::int64_t>("pebble_key", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.pebble_key; });
-  g.column<std::int32_t>("wall", Type::kInt32, 1, rs,
-                         [](const R& r, std::int32_t* o) { *o = r.wall; });
-  g.column<std::uint8_t>("n_touch", Type::kUint8, 1, rs,
-                         [](const R& r, std::uint8_t* o) { *o = r.n_touch; });
-  g.column<double>("fs", Type::kFloat64, 3 * kT, rs,
-                   [](const R& r, double* o) { std::copy(&r.fs[0][0], &r.fs[0][0] + 3 * kT, o); });
-  g.column<double>("fn", Type::kFloat64, kT, rs,
-                   [](const R& r, double* o) { std::copy(r.fn, r.fn + kT, o); });
-  g.column<double>("normal", Type::kFloat64, 3 * kT, rs, [](const R& r, double* o) {
-    std::copy(&r.normal[0][0], &r.normal[0][0] + 3 * kT, o);
+// Rows of records go through a chunk of about this many bytes, then column by column into a
+// buffer of one column's chunk: both stay in the cache and are reused for the whole file.
+constexpr std::size_t kChunkBytes = 4 << 20;
+
+// Writes the group `name`: this rank's slab is the source's records that this rank writes merged
+// (by key) with the ones it received. Datasets are created together; the rows then go chunk by
+// chunk with independent writes (a rank writes its own contiguous slab: no collective buffering).
+template <typename Source>
+void write_group(MPI_Comm comm, int rank, hid_t file, hid_t independent, const char* name,
+                 const std::vector<Column<typename Source::Record>>& columns, const Source& source,
+                 const WriterOf& writer_of, const Routed<typename Source::Record>& routed,
+                 std::vector<double>& column_buffer) {
+  using R = typename Source::Record;
+  const std::vector<R>& received = routed.received;
+  const Slab slab = h5::find_slab(comm, routed.kept + static_cast<std::int64_t>(received.size()));
+  Handle group(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               str("H5Gcreate2 ", name));
+  std::deque<h5::RowDataset> datasets;  // HDF5 handles do not move
+  std::size_t widest = 1;
+  for (const Column<R>& c : columns) {
+    datasets.emplace_back(group.get(), c.name, c.type, c.width, slab.total);
+    widest = std::max(widest, c.width * c.value_bytes);
+  }
+  const std::size_t chunk_rows = std::max<std::size_t>(1, kChunkBytes / sizeof(R));
+  column_buffer.resize(std::max(column_buffer.size(), chunk_rows * widest / sizeof(double) + 1));
+  std::vector<R> chunk;
+  chunk.reserve(chunk_rows);
+  std::int64_t row = slab.offset;
+  R previous{};  // the last row of the chunks written
+  bool flushed = false;
+  const auto flush = [&] {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      columns[c].fill(chunk.data(), chunk.size(), column_buffer.data());
+      datasets[c].write(independent, row, static_cast<std::int64_t>(chunk.size()),
+                        column_buffer.data());
+    }
+    row += static_cast<std::int64_t>(chunk.size());
+    previous = chunk.back();
+    flushed = true;
+    chunk.clear();
+  };
+  const auto emit = [&](const R& r) {
+    // The file must be sorted: a source out of order is a bug, not a bad file to write.
+    const R* before = chunk.empty() ? (flushed ? &previous : nullptr) : &chunk.back();
+    DEM_CHECK(before == nullptr || Source::less(*before, r), "checkpoint: ", name,
+              " records out of order");
+    chunk.push_back(r);
+    if (chunk.size() == chunk_rows) flush();
+  };
+  auto next = received.begin();
+  source.visit([&](std::int64_t gid, auto make) {
+    if (writer_of(gid) != rank) return;
+    const R r = make();
+    for (; next != received.end() && Source::less(*next, r); ++next) emit(*next);
+    emit(r);
   });
-  g.column<std::uint8_t>("flags", Type::kUint8, kT, rs,
-                         [](const R& r, std::uint8_t* o) { std::copy(r.flags, r.flags + kT, o); });
-  g.close();
+  for (; next != received.end(); ++next) emit(*next);
+  if (!chunk.empty()) flush();
+  DEM_CHECK(row == slab.offset + slab.local, "checkpoint: ", name, " slab miscounted");
+  for (h5::RowDataset& d : datasets) d.close();
+  group.close(str("H5Gclose ", name));
 }
 
-void write_bonds(MPI_Comm comm, hid_t file, hid_t xfer, const std::vector<BondRecord>& rs,
-                 std::vector<double>& scratch) {
+// Routes a source's records to their writers and writes its group.
+template <typename Source>
+void route_and_write(MPI_Comm comm, int rank, hid_t file, hid_t independent, const char* name,
+                     const std::vector<Column<typename Source::Record>>& columns,
+                     const Source& source, const WriterOf& writer_of,
+                     std::vector<double>& column_buffer) {
+  write_group(comm, rank, file, independent, name, columns, source, writer_of,
+              route(comm, rank, writer_of, source), column_buffer);
+}
+
+std::vector<Column<par::BodyRecord>> body_columns() {
+  using R = par::BodyRecord;
+  return {field("gid", &R::gid), field("x", &R::x), field("q", &R::q), field("v", &R::v),
+          field("w", &R::w), field("angmom", &R::angmom), field("inertia", &R::inertia),
+          field("f_applied", &R::f_applied), field("t_applied", &R::t_applied),
+          field("mass", &R::mass), field("scale", &R::scale), field("template", &R::tmpl),
+          field("material", &R::material), field("dof", &R::dof)};
+}
+
+std::vector<Column<PebbleReferenceRecord>> pebble_columns() {
+  using R = PebbleReferenceRecord;
+  return {field("key", &R::key), field("x", &R::x)};
+}
+
+std::vector<Column<ContactRecord>> contact_columns() {
+  using R = ContactRecord;
+  return {field("key1", &R::key1), field("key2", &R::key2), field("fs", &R::fs),
+          field("fn", &R::fn), field("flags", &R::flags)};
+}
+
+std::vector<Column<WallContactRecord>> wall_contact_columns() {
+  using R = WallContactRecord;
+  return {field("pebble_key", &R::pebble_key), field("wall", &R::wall),
+          field("n_touch", &R::n_touch), field("fs", &R::fs), field("fn", &R::fn),
+          field("normal", &R::normal), field("flags", &R::flags)};
+}
+
+std::vector<Column<BondRecord>> bond_columns() {
   using R = BondRecord;
-  GroupWriter g(comm, file, xfer, "bonds", static_cast<std::int64_t>(rs.size()), scratch);
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key2; });
-  g.column<std::int32_t>("model", Type::kInt32, 1, rs,
-                         [](const R& r, std::int32_t* o) { *o = r.model; });
-  g.column<std::uint8_t>("state", Type::kUint8, 1, rs,
-                         [](const R& r, std::uint8_t* o) { *o = r.state; });
-  g.column<double>("fs", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.fs); });
-  g.column<double>("mb", Type::kFloat64, 3, rs, [](const R& r, double* o) { copy3(o, r.mb); });
-  g.column<double>("normal", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.normal); });
-  g.column<double>("fn", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.fn; });
-  g.column<double>("mt", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.mt; });
-  g.close();
+  return {field("key1", &R::key1), field("key2", &R::key2), field("model", &R::model),
+          field("state", &R::state), field("fs", &R::fs), field("mb", &R::mb),
+          field("normal", &R::normal), field("fn", &R::fn), field("mt", &R::mt)};
 }
 
-void write_bond_breaks(MPI_Comm comm, hid_t file, hid_t xfer,
-                       const std::vector<BondBreakRecord>& rs, std::vector<double>& scratch) {
+std::vector<Column<BondBreakRecord>> bond_break_columns() {
   using R = BondBreakRecord;
-  GroupWriter g(comm, file, xfer, "bond_breaks", static_cast<std::int64_t>(rs.size()), scratch);
-  g.column<double>("time", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.time; });
-  g.column<std::int64_t>("key1", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key1; });
-  g.column<std::int64_t>("key2", Type::kInt64, 1, rs,
-                         [](const R& r, std::int64_t* o) { *o = r.key2; });
-  g.column<std::uint8_t>("mode", Type::kUint8, 1, rs,
-                         [](const R& r, std::uint8_t* o) { *o = r.mode; });
-  g.column<double>("sigma", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.sigma; });
-  g.column<double>("tau", Type::kFloat64, 1, rs, [](const R& r, double* o) { *o = r.tau; });
-  g.column<double>("point", Type::kFloat64, 3, rs,
-                   [](const R& r, double* o) { copy3(o, r.point); });
-  g.close();
+  return {field("time", &R::time), field("key1", &R::key1), field("key2", &R::key2),
+          field("mode", &R::mode), field("sigma", &R::sigma), field("tau", &R::tau),
+          field("point", &R::point)};
+}
+
+bool break_order(const BondBreakRecord& a, const BondBreakRecord& b) {
+  return a.time != b.time ? a.time < b.time : by_keys(a, b);
+}
+
+// The bond-break log (replicated: every rank holds its own breaks) gathered on rank 0, sorted.
+std::vector<BondBreakRecord> gathered_breaks(MPI_Comm comm, const core::State& s) {
+  int size = 1;
+  h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
+  std::vector<std::vector<BondBreakRecord>> out(size);
+  for (const core::BondBreak& b : s.bond_breaks) out[0].push_back(to_record(b));
+  std::int64_t bytes = 0, messages = 0;
+  auto breaks = par::exchange(comm, MPI_COMM_NULL, {}, out, nullptr, &bytes, &messages);
+  std::sort(breaks.begin(), breaks.end(), break_order);
+  return breaks;
 }
 
 // Replicated values: rank 0 writes them, the others take part with empty selections.
@@ -429,92 +607,7 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   g.close("H5Gclose case");
 }
 
-// This rank's records, before routing.
-struct LocalRecords {
-  std::vector<par::BodyRecord> bodies;
-  std::vector<PebbleReferenceRecord> pebbles;
-  std::vector<ContactRecord> contacts;
-  std::vector<WallContactRecord> wall_contacts;
-  std::vector<BondRecord> bonds;
-  std::vector<BondBreakRecord> breaks;
-  std::int64_t gid_max = 0;
-};
-
-LocalRecords collect(const core::State& s) {
-  LocalRecords l;
-  const core::BodyStore& bd = s.bodies;
-  const core::PebbleStore& pb = s.pebbles;
-  const auto owned = [&](int pebble) {
-    return static_cast<std::size_t>(pb.body[pebble]) < bd.n_owned;
-  };
-  l.bodies.reserve(bd.n_owned);
-  l.pebbles.reserve(pb.n_owned);
-  for (std::size_t b = 0; b < bd.n_owned; ++b) {
-    l.bodies.push_back(par::pack_body(bd, b));
-    l.gid_max = std::max(l.gid_max, bd.gid[b]);
-  }
-  for (std::size_t i = 0; i < pb.n_owned; ++i) {
-    PebbleReferenceRecord r{pb.key[i], {}};
-    put(r.x, s.pebble_x_rebuild[i]);
-    l.pebbles.push_back(r);
-  }
-  // Touching pairs in key order (as core::save_histories, without its copy). A pair spanning
-  // two ranks is held on both: the owner of its side-1 body writes it.
-  const core::PairList& pl = s.pairs;
-  l.contacts.reserve(
-      static_cast<std::size_t>(std::count(pl.touching.begin(), pl.touching.end(), 1)));
-  for (const int i : pl.key_order) {
-    if (!owned(i)) continue;
-    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
-      if (pl.touching[p])
-        l.contacts.push_back(to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]],
-                                                          pl.history[p]}));
-  }
-  for (const core::KeyedWallHistory& h : core::save_wall_histories(s.wall_contacts, pb))
-    l.wall_contacts.push_back(to_record(h));
-  const core::BondList& bl = s.bonds;
-  for (std::size_t k = 0; k < bl.size(); ++k)  // likewise for a bond
-    if (owned(bl.pebble1[k])) l.bonds.push_back(to_record(bl.bonds[k]));
-  for (const core::BondBreak& b : s.bond_breaks) l.breaks.push_back(to_record(b));
-  return l;
-}
-
-template <typename R>
-bool by_keys(const R& a, const R& b) {
-  return a.key1 != b.key1 ? a.key1 < b.key1 : a.key2 < b.key2;
-}
-
-void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State& s,
-                const CaseProgress& p, LocalRecords local) {
-  std::int64_t gid_max = local.gid_max;
-  h5::mpi_ok(MPI_Allreduce(MPI_IN_PLACE, &gid_max, 1, MPI_INT64_T, MPI_MAX, comm), "MPI_Allreduce");
-  const auto bodies = route_to_writer(
-      comm, std::move(local.bodies), gid_max, [](const par::BodyRecord& r) { return r.gid; },
-      [](const par::BodyRecord& a, const par::BodyRecord& b) { return a.gid < b.gid; });
-  const auto pebbles = route_to_writer(
-      comm, std::move(local.pebbles), gid_max,
-      [](const PebbleReferenceRecord& r) { return r.key >> 16; },
-      [](const PebbleReferenceRecord& a, const PebbleReferenceRecord& b) { return a.key < b.key; });
-  const auto contacts = route_to_writer(
-      comm, std::move(local.contacts), gid_max, [](const ContactRecord& r) { return r.key1 >> 16; },
-      by_keys<ContactRecord>);
-  const auto walls = route_to_writer(
-      comm, std::move(local.wall_contacts), gid_max,
-      [](const WallContactRecord& r) { return r.pebble_key >> 16; },
-      [](const WallContactRecord& a, const WallContactRecord& b) {
-        return a.pebble_key != b.pebble_key ? a.pebble_key < b.pebble_key : a.wall < b.wall;
-      });
-  const auto bonds = route_to_writer(
-      comm, std::move(local.bonds), gid_max, [](const BondRecord& r) { return r.key1 >> 16; },
-      by_keys<BondRecord>);
-  auto breaks = gather_on_root(comm, local.breaks);
-  std::sort(breaks.begin(), breaks.end(), [](const BondBreakRecord& a, const BondBreakRecord& b) {
-    return a.time != b.time ? a.time < b.time : by_keys(a, b);
-  });
-
-  h5::ParallelFile file(comm, path.string());
-  const hid_t f = file.get();
-  const hid_t x = file.transfer();
+void write_root_attributes(MPI_Comm comm, hid_t f, const core::State& s, const CaseProgress& p) {
   int size = 1;
   h5::mpi_ok(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   const std::int64_t schema = kCheckpointSchema, ranks = size, step = s.step, rebuilds = s.rebuilds;
@@ -530,14 +623,44 @@ void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State
   h5::write_attribute(f, "dt_critical", Type::kFloat64, &s.dt_critical);
   h5::write_attribute(f, "rebuilds", Type::kInt64, &rebuilds);
   h5::write_attribute(f, "ranks", Type::kInt64, &ranks);
+}
 
-  std::vector<double> scratch;  // one column buffer for the whole file
-  write_bodies(comm, f, x, bodies, scratch);
-  write_pebble_reference(comm, f, x, pebbles, scratch);
-  write_contacts(comm, f, x, contacts, scratch);
-  write_wall_contacts(comm, f, x, walls, scratch);
-  write_bonds(comm, f, x, bonds, scratch);
-  write_bond_breaks(comm, f, x, breaks, scratch);
+// Records go kind by kind (route, then write), so the buffers of one kind are freed (and kept
+// by the allocator, warm) before the next.
+void write_file(MPI_Comm comm, int rank, const fs::path& path, const core::State& s,
+                const CaseProgress& p) {
+  WriterOf writer_of;
+  h5::mpi_ok(MPI_Comm_size(comm, &writer_of.size), "MPI_Comm_size");
+  const core::BodyStore& bd = s.bodies;
+  for (std::size_t b = 0; b < bd.n_owned; ++b)
+    writer_of.gid_max = std::max(writer_of.gid_max, bd.gid[b]);
+  h5::mpi_ok(MPI_Allreduce(MPI_IN_PLACE, &writer_of.gid_max, 1, MPI_INT64_T, MPI_MAX, comm),
+             "MPI_Allreduce");
+  using BreakSource = GivenSource<BondBreakRecord, break_order>;
+  const BreakSource breaks(gathered_breaks(comm, s));
+
+  h5::ParallelFile file(comm, path.string());
+  const hid_t f = file.get();
+  const hid_t x = file.transfer();
+  const hid_t in = file.independent();
+  write_root_attributes(comm, f, s, p);
+
+  std::vector<double> column_buffer;  // one column chunk, for the whole file
+  {
+    const BodySource bodies(bd);
+    route_and_write(comm, rank, f, in, "bodies", body_columns(), bodies, writer_of, column_buffer);
+    route_and_write(comm, rank, f, in, "pebble_reference", pebble_columns(),
+                    PebbleSource(s, bodies.order()), writer_of, column_buffer);
+  }
+  route_and_write(comm, rank, f, in, "contacts", contact_columns(), ContactSource(s), writer_of,
+                  column_buffer);
+  route_and_write(comm, rank, f, in, "wall_contacts", wall_contact_columns(), WallContactSource(s),
+                  writer_of, column_buffer);
+  route_and_write(comm, rank, f, in, "bonds", bond_columns(), BondSource(s), writer_of,
+                  column_buffer);
+  // Rank 0 holds them all and writes them (the writer of gid 0 among one).
+  write_group(comm, rank, f, in, "bond_breaks", bond_break_columns(), breaks, WriterOf{},
+              Routed<BondBreakRecord>{breaks.size(), {}}, column_buffer);
   write_templates(comm, rank, f, x, s);
   write_walls(comm, rank, f, x, s);
   write_case(comm, rank, f, x, p);
@@ -594,7 +717,7 @@ CheckpointWritten write_checkpoint(MPI_Comm comm, const core::State& state,
   h5::run_on_root(comm, rank, [&] { fs::create_directories(dir); });
   const std::string name = checkpoint_name(state.step);
   const fs::path partial = dir / (name + ".partial");
-  write_file(comm, rank, partial, state, progress, collect(state));
+  write_file(comm, rank, partial, state, progress);
   h5::mpi_ok(MPI_Barrier(comm), "MPI_Barrier");  // every rank has closed the file
   CheckpointWritten written{dir / name, 0, 0.0};
   h5::run_on_root(comm, rank, [&] {

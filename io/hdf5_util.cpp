@@ -47,9 +47,9 @@ hid_t mpio_access(MPI_Comm comm) {
   return access;
 }
 
-hid_t collective_transfer() {
+hid_t mpio_transfer(H5FD_mpio_xfer_t mode) {
   const hid_t transfer = check(H5Pcreate(H5P_DATASET_XFER), "H5Pcreate (transfer)");
-  if (H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE) < 0) {
+  if (H5Pset_dxpl_mpio(transfer, mode) < 0) {
     H5Pclose(transfer);
     throw_h5("H5Pset_dxpl_mpio");
   }
@@ -63,9 +63,11 @@ ParallelFile::ParallelFile(MPI_Comm comm, const std::string& path)
       access_(mpio_access(comm), H5Pclose, "H5Pcreate (file access)"),
       file_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get()), H5Fclose,
             "H5Fcreate " + path),
-      transfer_(collective_transfer(), H5Pclose, "H5Pcreate (transfer)") {}
+      transfer_(mpio_transfer(H5FD_MPIO_COLLECTIVE), H5Pclose, "H5Pcreate (transfer)"),
+      independent_(mpio_transfer(H5FD_MPIO_INDEPENDENT), H5Pclose, "H5Pcreate (transfer)") {}
 
 void ParallelFile::close() {
+  independent_.close("H5Pclose (independent transfer)");
   transfer_.close("H5Pclose (transfer)");
   file_.close("H5Fclose " + path_);
   access_.close("H5Pclose (file access)");
@@ -132,6 +134,46 @@ void write_slab(hid_t parent, hid_t transfer, const std::string& name, Type type
   }
   dataset.close("H5Dclose " + name);
   file_space.close("H5Sclose " + name);
+}
+
+namespace {
+
+std::array<hsize_t, 2> rows_by(std::int64_t rows, int width) {
+  return {static_cast<hsize_t>(rows), static_cast<hsize_t>(width)};
+}
+
+}  // namespace
+
+RowDataset::RowDataset(hid_t parent, const std::string& name, Type type, int width,
+                       std::int64_t total)
+    : name_(name),
+      type_(type),
+      width_(width),
+      space_(H5Screate_simple(width == 1 ? 1 : 2, rows_by(total, width).data(), nullptr), H5Sclose,
+             "H5Screate_simple " + name),
+      dataset_(H5Dcreate2(parent, name.c_str(), file_type(type), space_.get(), H5P_DEFAULT,
+                          H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose, "H5Dcreate2 " + name) {}
+
+void RowDataset::write(hid_t transfer, std::int64_t first_row, std::int64_t rows,
+                       const void* data) {
+  if (rows == 0) return;
+  const int dims = width_ == 1 ? 1 : 2;
+  const std::array<hsize_t, 2> start = {static_cast<hsize_t>(first_row), 0};
+  const std::array<hsize_t, 2> count = rows_by(rows, width_);
+  Handle memory(H5Screate_simple(dims, count.data(), nullptr), H5Sclose,
+                "H5Screate_simple (memory) " + name_);
+  check(H5Sselect_hyperslab(space_.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        "H5Sselect_hyperslab " + name_);
+  check(H5Dwrite(dataset_.get(), memory_type(type_), memory.get(), space_.get(), transfer, data),
+        "H5Dwrite " + name_);
+  memory.close("H5Sclose (memory) " + name_);
+}
+
+void RowDataset::close() {
+  dataset_.close("H5Dclose " + name_);
+  space_.close("H5Sclose " + name_);
 }
 
 void write_attribute(hid_t object, const char* name, Type type, const void* value) {

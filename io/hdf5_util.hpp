@@ -49,18 +49,20 @@ class Handle {
   Closer closer_;
 };
 
-// A file created collectively for MPI-IO (collective metadata writes) with a dataset-transfer
-// property list for collective writes. close() checks every close; an exception closes quietly.
+// A file created collectively for MPI-IO (collective metadata writes) with dataset-transfer
+// property lists for collective and for independent writes. close() checks every close; an
+// exception closes quietly.
 class ParallelFile {
  public:
   ParallelFile(MPI_Comm comm, const std::string& path);
   hid_t get() const { return file_.get(); }
   hid_t transfer() const { return transfer_.get(); }
+  hid_t independent() const { return independent_.get(); }
   void close();
 
  private:
   std::string path_;
-  Handle access_, file_, transfer_;
+  Handle access_, file_, transfer_, independent_;
 };
 
 // Runs `work` on rank 0 and makes every rank throw the same error if it failed there
@@ -104,6 +106,22 @@ hid_t memory_type(Type t);
 // nothing. transfer: a dataset-transfer property list (collective MPI-IO).
 void write_slab(hid_t parent, hid_t transfer, const std::string& name, Type type, int width,
                 const void* data, const Slab& slab);
+
+// A dataset of total × width values (1-D when width is 1), created collectively; then each rank
+// writes any row ranges of it, in as many calls as it likes (transfer: an independent one), so a
+// rank can stream its slab through a small buffer. close() is collective.
+class RowDataset {
+ public:
+  RowDataset(hid_t parent, const std::string& name, Type type, int width, std::int64_t total);
+  void write(hid_t transfer, std::int64_t first_row, std::int64_t rows, const void* data);
+  void close();
+
+ private:
+  std::string name_;
+  Type type_;
+  int width_;
+  Handle space_, dataset_;
+};
 
 void write_attribute(hid_t object, const char* name, Type type, const void* value);
 void write_string_attribute(hid_t object, const char* name, const std::string& value);

@@ -9,6 +9,7 @@ write / dd: dem's write MB/s over the median dd write MB/s (dd conv=fsync, same 
 the target is >= 0.5.
 """
 import csv
+import os
 import re
 import statistics
 import sys
@@ -144,7 +145,7 @@ def summary(csv_path, diag_path=None, verify_path=None):
         ok = "met" if frac >= 0.5 else "NOT met"
         print(f"- {bodies:,} bodies, {ranks} rank(s): write {frac:.2f} of dd (target >= 0.5: {ok}); "
               f"write after restart {frac2:.2f}")
-    if diag_path:
+    if diag_path and os.path.exists(diag_path):  # DIAG=0 writes none
         kv = {}
         for line in open(diag_path):
             for k, v in re.findall(r"(\w+)=(-?\d+(?:\.\d+)?)(?=\s|$)", line.split("#")[0]):
