@@ -67,13 +67,13 @@ BondRecords bond_records(const core::State& s) {
   if (bl.pebble1.size() != bl.size()) return out;  // per-step arrays not made yet
   for (std::size_t k = 0; k < bl.size(); ++k) {
     const int i = bl.pebble1[k], j = bl.pebble2[k];
-    if (static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned) continue;  // the owner writes
+    if (i < 0 || static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned) continue;  // the owner writes
     const core::Bond& bond = bl.bonds[k];
     append(out.ends, pb.x[i]);
-    append(out.ends, pb.x[j]);
+    append(out.ends, pb.x[j >= 0 ? j : i]);  // a broken bond whose far pebble is off this rank: a point
     out.normal_force.push_back(bond.h.fn);
     // kn A (R1 + R2) = E A (core/parallel_bond.hpp, eq 12a).
-    out.axial_strain.push_back(bond.h.fn / (bl.section[k].kn_area * (pb.r[i] + pb.r[j])));
+    out.axial_strain.push_back(j < 0 ? 0.0 : bond.h.fn / (bl.section[k].kn_area * (pb.r[i] + pb.r[j])));
     out.broken.push_back(bond.state != core::BondState::kBonded ? 1 : 0);
     out.state.push_back(static_cast<std::uint8_t>(bond.state));
   }

@@ -10,6 +10,7 @@
 #include "cases/checkpointing.hpp"
 #include "cases/fabric_measure.hpp"
 #include "cases/footing_report.hpp"
+#include "cases/report_helpers.hpp"
 #include "cases/report_rows.hpp"
 #include "cases/selections.hpp"
 #include "cases/snapshots.hpp"
@@ -57,6 +58,20 @@ std::function<bool(core::Gid)> in_groups(const RunContext& run, const std::vecto
   };
 }
 
+// [stages.walls.NAME] place_above: the mesh wall moves along z until its lowest point is `gap`
+// above the highest pebble under its plan (global max: the same on any rank count).
+void place_above_bed(RunContext& run, std::size_t index, const std::string& name, double gap) {
+  core::State& s = run.state;
+  core::Wall& wall = s.walls[static_cast<std::size_t>(wall_index(s, name))];
+  const std::size_t n = s.pebbles.n_owned;
+  const double top = run.collectives.max(core::highest_pebble_top_under(
+      wall, std::span(s.pebbles.x.data(), n), std::span(s.pebbles.r.data(), n)));
+  if (!std::isfinite(top))
+    throw core::InputError(core::str(run.config.file, ": stage '", run.config.stages[index].name,
+                                     "': wall '", name, "' has place_above but no body lies under it"));
+  wall.origin.z() = top + gap - wall.mesh->box_min.z();
+}
+
 // What happens once as the stage begins: set wall velocities, actions on bodies, clump
 // replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
 // may have changed them since.)
@@ -73,6 +88,7 @@ void begin_stage(RunContext& run, std::size_t index) {
     if (stage.wall_servos.count(s.walls[w].name) == 0)
       s.walls[w].radial_velocity = run.config.walls[w].radial_velocity;
   }
+  for (const auto& [name, gap] : stage.wall_place_above) place_above_bed(run, index, name, gap);
   apply_selection_actions(s, run.selections, stage);
   if (!stage.replace.template_name.empty())
     core::replace_spheres_with_clumps(s, template_id(s, stage.replace.template_name),

@@ -29,12 +29,12 @@ void build_bond_list(BondList& list, const PebbleStore& pb, const PairList& pair
   for (const Bond& b : list.bonds) {
     const int i = find(b.key1), j = find(b.key2);
     if (!owned(i) && !owned(j)) continue;
-    if (i < 0 || j < 0) {
+    if ((i < 0 || j < 0) && b.state == BondState::kBonded) {
       faults.raise("bond of pebbles ", b.key1 >> 16, ":", (b.key1 & 0xffff), " and ", b.key2 >> 16,
                    ":", (b.key2 & 0xffff), ": one pebble is not on this rank (the bond stretched "
                    "beyond the ghost reach; it should have broken: check the bond strengths)");
       continue;
-    }
+    }  // a broken one is kept, its far pebble -1: a record that travels with its bodies
     kept.push_back(b);
     list.pebble1.push_back(i);
     list.pebble2.push_back(j);
@@ -43,8 +43,10 @@ void build_bond_list(BondList& list, const PebbleStore& pb, const PairList& pair
   const std::size_t n = list.bonds.size();
   list.section.resize(n);
   for (std::size_t k = 0; k < n; ++k)
-    list.section[k] = bond_section(models[list.bonds[k].model], pb.r[list.pebble1[k]],
-                                   pb.r[list.pebble2[k]]);
+    list.section[k] = list.pebble1[k] < 0 || list.pebble2[k] < 0
+                          ? BondSection{}
+                          : bond_section(models[list.bonds[k].model], pb.r[list.pebble1[k]],
+                                         pb.r[list.pebble2[k]]);
   list.slot.assign(n, PairSlot{Vec3::Zero(), Vec3::Zero()});
   list.moment.assign(n, Vec3::Zero());
   list.body_first.assign(n_owned_bodies + 1, 0);

@@ -4,7 +4,9 @@
 // by keys; a bond spanning two ranks is held and computed on both from identical inputs, and
 // travels with a migrating body (Halo::migrate), so its history has the same bits on any rank
 // count. Broken bonds stay in the list (carrying nothing) so that checkpoints and counts keep
-// them; there is no healing.
+// them; there is no healing. A broken bond's pebbles may drift apart beyond the ghost reach: its
+// missing pebble then has index -1 (pebble1/pebble2), and only the rank owning the body of its
+// first pebble counts and writes it.
 // Per-step arrays (pebble indices, sections, slots, gather lists) are made at each rebuild.
 // Gather: each owned body adds its bond slots in bond-key order (canonical).
 #pragma once

@@ -94,3 +94,17 @@ std::vector<int> wall_candidate_triangles(const Wall& wall, const Vec3& c, doubl
 }
 
 }  // namespace dem::core
+
+namespace dem::core {
+
+double highest_pebble_top_under(const Wall& wall, std::span<const Vec3> x, std::span<const double> r) {
+  const Vec3 lo = wall.mesh->box_min + wall.origin, hi = wall.mesh->box_max + wall.origin;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i].x() + r[i] > lo.x() && x[i].x() - r[i] < hi.x() && x[i].y() + r[i] > lo.y() &&
+        x[i].y() - r[i] < hi.y())
+      top = std::max(top, x[i].z() + r[i]);
+  return top;
+}
+
+}  // namespace dem::core

@@ -62,6 +62,11 @@ struct Wall {
   void mark_rebuild();
 };
 
+// The highest pebble top (z + r) over pebbles [0, n) whose plan disc overlaps the x-y bounding
+// box of a mesh wall in the world; -infinity if none (with a global max: where a footing is set
+// down on a bed, [stages.walls] place_above).
+double highest_pebble_top_under(const Wall& wall, std::span<const Vec3> x, std::span<const double> r);
+
 // Up to out.size() touches of a sphere (centre c, radius r) with the wall whose gap < reach.
 // tris: candidate triangles of a mesh wall (ignored otherwise). Returns the number written.
 int wall_touches(const Wall& wall, std::span<const int> tris, const Vec3& c, double r, double reach,

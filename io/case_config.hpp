@@ -173,6 +173,9 @@ struct StageConfig {
   std::map<std::string, double> wall_ramps;  // s: the velocity rises as 1/2 (1 - cos(pi t / T))
   std::map<std::string, core::WallServo> wall_servos;  // wall indices resolved
   std::map<std::string, bool> wall_active;  // switched as the stage begins; stays so after it
+  // Mesh walls put down as the stage begins: their lowest point this gap (m) above the highest
+  // pebble under them in plan (a footing set on the surface instead of lowered from far above).
+  std::map<std::string, double> wall_place_above;
   // Ends the stage when the normal stress Fn / area on this wall reaches stress (Pa): a footing
   // loaded to a pressure. Checked every check_interval steps; wall < 0: not used.
   int stop_wall = -1;

@@ -668,10 +668,18 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         if (!props)
           walls->fail(name, "expected a table { velocity = [vx, vy, vz] } or { servo = {...} }");
         if (props->has("active")) s.wall_active[name] = props->boolean("active", true);
+        if (props->has("place_above")) {
+          const double gap = props->number("place_above");
+          props->require(gap >= 0.0, "place_above", "must be >= 0 (m): the gap left above the bodies");
+          const int w = wall_index(c, name);
+          props->require(c.walls[w].type == "mesh", "place_above",
+                         "applies to a mesh wall (it is set down on the bodies under its plan)");
+          s.wall_place_above[name] = gap;
+        }
         if (auto servo = props->table("servo")) {
           if (props->has("velocity")) props->fail("velocity", "a servo-controlled wall has no set velocity");
           s.wall_servos[name] = read_servo(*servo, c, name);
-        } else if (props->has("velocity") || !props->has("active")) {
+        } else if (props->has("velocity") || !(props->has("active") || props->has("place_above"))) {
           s.wall_velocities[name] = props->vec3("velocity");
           if (props->has("ramp_time")) {
             const double ramp = props->number("ramp_time");

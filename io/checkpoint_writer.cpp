@@ -149,8 +149,8 @@ class PairSource {
   static bool less(const R& a, const R& b) { return by_keys(a, b); }
 
  protected:
-  bool owned(int pebble) const {
-    return static_cast<std::size_t>(s_.pebbles.body[pebble]) < s_.bodies.n_owned;
+  bool owned(int pebble) const {  // -1: a broken bond's pebble beyond the ghost reach
+    return pebble >= 0 && static_cast<std::size_t>(s_.pebbles.body[pebble]) < s_.bodies.n_owned;
   }
   const core::State& s_;
 };

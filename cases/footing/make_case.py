@@ -254,15 +254,16 @@ max_velocity = 0.5
 area = {area:.9g}
 
 [[stages]]
-name = "approach"        # platen off; the footing comes down to the surface
-max_time = {(top + 0.002) / 0.2:.6g}
+name = "approach"        # platen off; the footing, set down 1 mm above the bed, comes down to it
+max_time = {(0.001 + 4 * r) / p["velocity"]:.6g}
 stop_wall_stress = {{ wall = "footing", stress_kPa = 2.0, area = {a * a:.9g} }}
 check_interval = 1
 [stages.walls.top]
 active = false
 [stages.walls.footing]
 active = true
-velocity = [0.0, 0.0, -0.2]
+place_above = 0.001
+velocity = [0.0, 0.0, {-p["velocity"]:g}]
 
 [[stages]]
 name = "load"            # the footing at {p["velocity"]:g} m/s until its pressure passes 6 MPa

@@ -846,3 +846,36 @@ TEST_CASE(
     check_same_run(got, want);
   }
 }
+
+TEST_CASE(
+    "broken bonds between bodies beyond the ghost reach travel with them, are held once by the "
+    "first pebble's owner and leave the one-process run unchanged",
+    "[mpi][halo][dynamics][bonds]") {
+  const RunResult& want = reference(kGas, 500);  // the same gas, without bonds
+  DYNAMIC_SECTION("on " << world_size() << " ranks") {
+    const Gid n = kGas.count();
+    core::State s = make_gas(kGas, true, false);
+    s.bond_models.push_back(core::BondModel{});  // never evaluated: every bond is broken
+    std::int64_t added = 0;
+    for (Gid g = 1; 2 * g < n; g += 7, ++added) {  // partners mirrored through the box centre
+      core::Bond b = core::make_bond(key_of(g, 0), key_of(n + 1 - g, 0), 0);
+      b.state = core::BondState::kBrokenTension;
+      s.bonds.bonds.push_back(b);
+    }
+    par::MpiCollectives col(MPI_COMM_WORLD);
+    const double reach = par::interaction_reach(s, col);
+    par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(-1)),
+                      reach, 1.1);
+    core::rebuild(s, halo, col);
+    check_same_run(run_dynamics(s, halo, col, 500), want);
+    std::int64_t held = 0, far = 0;
+    const core::BondList& bl = s.bonds;
+    for (std::size_t k = 0; k < bl.size(); ++k) {
+      const int i = bl.pebble1[k], j = bl.pebble2[k];
+      held += i >= 0 && static_cast<std::size_t>(s.pebbles.body[i]) < s.bodies.n_owned;
+      far += i < 0 || j < 0;
+    }
+    CHECK(col.sum(held) == added);                       // each bond counted by one rank
+    if (world_size() > 1) CHECK(col.sum(far) > 0);       // the case is exercised: pebbles off-rank
+  }
+}

@@ -86,6 +86,8 @@ insert_unknown_stage      | 2 | check @C@/../../../cases/footing/mini.toml --set
 insert_nothing_at_start   | 2 | check @C@/../../../cases/footing/mini.toml --set bodies.layer_1.insert_at_stage="relax_1" | mini.toml ;; no body is in the run as the first stage begins
 stop_stress_unknown_wall  | 2 | check @C@/../../../cases/footing/mini.toml --set stages.load.stop_wall_stress.wall="lid" | key 'stages[10].stop_wall_stress.wall' = 'lid' ;; names no [[walls]] entry
 stop_stress_zero_area     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.load.stop_wall_stress.area=0.0 | key 'stages[10].stop_wall_stress.area' = 0.0 ;; must be > 0 (m^2)
+place_above_negative      | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.footing.place_above=-0.001 | key 'stages[9].walls.footing.place_above' = -0.001 ;; must be >= 0 (m)
+place_above_plane         | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.top.place_above=0.001 | key 'stages[9].walls.top.place_above' ;; applies to a mesh wall
 mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
 replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
 footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry

@@ -12,8 +12,9 @@ import json
 import os
 import sys
 
-# mini.toml, recorded 2026-12-16 (REPORT.md): the largest footing pressure over the 24 mm.
-REFERENCE_PRESSURE_MPA = 0.460
+# mini.toml, recorded 2026-12-16 with the footing set down on the bed (place_above, REPORT.md): the
+# largest footing pressure over the 24 mm.
+REFERENCE_PRESSURE_MPA = 0.542
 PRESSURE_BAND = 0.25           # the coarse bed is noisy: a change by more than 25% is a regression
 
 from checks import check, finish  # noqa: E402 (tests/regression/checks.py)

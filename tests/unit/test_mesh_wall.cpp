@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "core/linear_contact.hpp"
@@ -240,4 +243,22 @@ TEST_CASE("a one-sided mesh plate pushes a clump pebble whose centre is behind i
   s.set_dt(1e-7);
   s.start();
   CHECK_THROWS_WITH(s.step(1), Catch::Contains("body 1 passed through wall 'plate'"));
+}
+
+// [stages.walls] place_above: the highest pebble top under the plan box of a footing plate
+// (origin moved), counting pebbles that reach into the box from outside and none beyond it.
+TEST_CASE("highest pebble top under a mesh wall's plan", "[unit][mesh][wall]") {
+  dem::core::Wall plate;
+  plate.kind = dem::core::WallKind::kMesh;
+  plate.mesh = std::make_shared<const dem::core::TriMesh>(
+      dem::core::build_tri_mesh(square_plate(0.05), "plate"));
+  plate.origin = Vec3(1.0, 0.0, 0.3);  // plan box x in [0.95, 1.05], y in [-0.05, 0.05]
+  const std::vector<Vec3> x{{1.0, 0.0, 0.10},     // under the middle
+                            {0.94, 0.0, 0.12},    // centre outside, its disc reaches in
+                            {1.20, 0.0, 0.50},    // beside the plate: ignored
+                            {1.0, 0.07, 0.40}};   // beside in y, its disc not reaching in
+  const std::vector<double> r{0.01, 0.011, 0.01, 0.015};
+  CHECK(dem::core::highest_pebble_top_under(plate, x, r) == Approx(0.131));
+  CHECK(dem::core::highest_pebble_top_under(plate, std::span(x).subspan(2), std::span(r).subspan(2)) ==
+        -std::numeric_limits<double>::infinity());
 }
