@@ -21,6 +21,10 @@ start=$(date +%s)
 mpirun -np 1 "$dem" run "$config" --out "$work/reference" "${args[@]}" > "$work/reference.log" 2>&1 ||
   { cat "$work/reference.log"; echo "FAIL: the uninterrupted run"; exit 1; }
 reference_seconds=$(( $(date +%s) - start ))
+# The random kills count from the end of dem's start-up (MPI init can take seconds on a VM):
+# measured once, as the time `dem --help` takes.
+t0=$(date +%s.%N); "$dem" --help > /dev/null 2>&1 || true
+startup=$(/usr/bin/python3 -c "print(f'{max(0.0, $(date +%s.%N) - $t0):.3f}')")
 out="$work/crashed"
 during_write=0; killed=0
 for i in $(seq 1 "$kills"); do
@@ -44,6 +48,7 @@ for i in $(seq 1 "$kills"); do
       kill -0 "$pid" 2>/dev/null || break
     done
   else
+    sleep "$startup"
     sleep "$(( RANDOM % 1500 / 1000 )).$(printf '%03d' $(( RANDOM % 1000 )))"
     sleep 0.5
   fi
