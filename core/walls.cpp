@@ -93,10 +93,6 @@ std::vector<int> wall_candidate_triangles(const Wall& wall, const Vec3& c, doubl
   return triangles_near(*wall.mesh, c - wall.origin, distance);
 }
 
-}  // namespace dem::core
-
-namespace dem::core {
-
 double highest_pebble_top_under(const Wall& wall, std::span<const Vec3> x, std::span<const double> r) {
   const Vec3 lo = wall.mesh->box_min + wall.origin, hi = wall.mesh->box_max + wall.origin;
   double top = -std::numeric_limits<double>::infinity();
