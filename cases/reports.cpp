@@ -317,7 +317,7 @@ void add_bond_summary(json& summary, const core::State& s, core::Collectives& co
   std::int64_t intact = 0, tension = 0, shear = 0;
   const core::BondList& bl = s.bonds;
   for (std::size_t k = 0; k < bl.size(); ++k) {
-    if (bl.pebble1[k] < 0 || static_cast<std::size_t>(s.pebbles.body[bl.pebble1[k]]) >= s.bodies.n_owned)
+    if (!core::of_owned_body(s.pebbles, bl.pebble1[k], s.bodies.n_owned))
       continue;  // counted by the rank owning the first pebble's body
     switch (bl.bonds[k].state) {
       case core::BondState::kBonded: ++intact; break;

@@ -67,7 +67,7 @@ BondRecords bond_records(const core::State& s) {
   if (bl.pebble1.size() != bl.size()) return out;  // per-step arrays not made yet
   for (std::size_t k = 0; k < bl.size(); ++k) {
     const int i = bl.pebble1[k], j = bl.pebble2[k];
-    if (i < 0 || static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned) continue;  // the owner writes
+    if (!core::of_owned_body(pb, i, s.bodies.n_owned)) continue;  // the owner writes
     const core::Bond& bond = bl.bonds[k];
     append(out.ends, pb.x[i]);
     append(out.ends, pb.x[j >= 0 ? j : i]);  // a broken bond whose far pebble is off this rank: a point

@@ -30,6 +30,7 @@ void apply_stage_settings(RunContext& run, std::size_t index) {
   s.laws.build(s.materials, s.pair_overrides);
   s.local_damping_override = stage.local_damping.value_or(-1.0);
   s.gravity = stage.gravity.value_or(run.config.gravity);
+  s.quench = stage.quench;
   // Servo-controlled walls of this stage (the others: none); what they act on is reduced every
   // step (core::advance), the full reactions only for output (series, summary).
   s.servos.assign(s.walls.size(), core::WallServo{});
@@ -173,7 +174,7 @@ void write_series_row(RunContext& run, const core::Measures& m,
   std::vector<double> row{static_cast<double>(s.step), s.time, s.dt, m.kinetic_energy,
                           m.unbalanced_ratio, m.mean_contact_force, m.max_contact_force,
                           static_cast<double>(m.contacts), static_cast<double>(m.wall_contacts),
-                          m.coordination, m.imbalance};
+                          m.coordination, m.imbalance, m.rms_speed};
   for (const core::Wall& w : s.walls) {
     for (int c = 0; c < 3; ++c) row.push_back(w.force[c]);
     row.push_back(w.normal_force);
@@ -206,7 +207,7 @@ std::vector<std::string> series_columns(const core::State& s,
                                         const std::vector<Selection>& selections) {
   std::vector<std::string> c{"step", "time", "dt", "kinetic_energy", "unbalanced_ratio",
                              "mean_contact_force", "max_contact_force", "contacts",
-                             "wall_contacts", "coordination", "imbalance"};
+                             "wall_contacts", "coordination", "imbalance", "rms_speed"};
   for (const core::Wall& w : s.walls) {
     for (const char* col : {"_fx", "_fy", "_fz", "_fn", "_x", "_y", "_z"}) c.push_back(w.name + col);
     if (w.kind == core::WallKind::kCylinder) c.push_back(w.name + "_radius");
@@ -249,8 +250,8 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     ++result.steps;
     result.time += s.dt;
     const bool series_due = s.step % out.series_interval == 0;
-    const bool ratio_due = stage.stop_ratio > 0.0 && result.steps >= stage.min_steps &&
-                           result.steps % stage.check_interval == 0;
+    const bool ratio_due = (stage.stop_ratio > 0.0 || stage.stop_speed > 0.0) &&
+                           result.steps >= stage.min_steps && result.steps % stage.check_interval == 0;
     if (series_due || ratio_due) {
       const core::Measures m = core::measure(s, run.collectives);
       ratio = m.unbalanced_ratio;
@@ -261,8 +262,12 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
         write_series_row(run, m, sm);
         record_report_row(run, index, &sm);
       }
-      if (ratio_due && m.unbalanced_ratio <= stage.stop_ratio) {
+      if (ratio_due && stage.stop_ratio > 0.0 && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
+        break;
+      }
+      if (ratio_due && stage.stop_speed > 0.0 && m.rms_speed <= stage.stop_speed) {
+        result.end_reason = "stop_speed";
         break;
       }
     }

@@ -20,6 +20,7 @@ json measures_json(const core::Measures& m) {
           {"max_contact_force", m.max_contact_force},
           {"coordination", m.coordination},
           {"max_speed", m.max_speed},
+          {"rms_speed", std::isfinite(m.rms_speed) ? json(m.rms_speed) : json(nullptr)},  // null: not recorded
           {"imbalance", m.imbalance}};
 }
 }  // namespace

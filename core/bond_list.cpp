@@ -22,7 +22,7 @@ void build_bond_list(BondList& list, const PebbleStore& pb, const PairList& pair
                                      [&](int i, std::int64_t k) { return pb.key[i] < k; });
     return it != by_key.end() && pb.key[*it] == key ? *it : -1;
   };
-  auto owned = [&](int i) { return i >= 0 && static_cast<std::size_t>(pb.body[i]) < n_owned_bodies; };
+  auto owned = [&](int i) { return of_owned_body(pb, i, n_owned_bodies); };
   std::vector<Bond> kept;
   list.pebble1.clear();
   list.pebble2.clear();

@@ -52,6 +52,12 @@ struct BondList {
   std::size_t size() const { return bonds.size(); }
 };
 
+// Whether a pebble (an index, or -1: a broken bond's pebble beyond the ghost reach) belongs to a
+// body this rank owns. A bond is counted and written by the owner of its first pebble's body.
+inline bool of_owned_body(const PebbleStore& pb, int pebble, std::size_t n_owned_bodies) {
+  return pebble >= 0 && static_cast<std::size_t>(pb.body[pebble]) < n_owned_bodies;
+}
+
 // A new, stress-free bond between two pebbles (keys in either order).
 inline Bond make_bond(std::int64_t key_a, std::int64_t key_b, int model) {
   return {std::min(key_a, key_b), std::max(key_a, key_b), model, BondState::kBonded, {}};

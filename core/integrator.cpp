@@ -39,6 +39,17 @@ void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, d
   bd.q[b] = normalised(rotation_quaternion(dt * w_next) * q);
 }
 
+// State::quench: the free components of v and omega (and with them the angular momentum) go to
+// zero; fixed ones keep their prescribed values.
+void zero_free_velocities(BodyStore& bd, std::size_t b) {
+  const std::uint8_t dof = bd.dof[b];
+  for (int c = 0; c < 3; ++c) {
+    if (!(dof & (kFixVx << c))) bd.v[b][c] = 0.0;
+    if (!(dof & (kFixWx << c))) bd.w[b][c] = 0.0;
+  }
+  if (bd.tmpl[b] != kSphereTemplate) sync_angular_momentum(bd, b);
+}
+
 }  // namespace
 
 Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v) {
@@ -79,13 +90,14 @@ void integrate(State& s) {
                       damped(bd.t[b][2], w[2], alpha));
     if (bd.tmpl[b] != kSphereTemplate) {
       rotate_clump(bd, b, moment, dt, s.dt_prev, dt_v);
-      continue;
+    } else {
+      const double spin_kick = dt_v / bd.inertia[b][0];
+      for (int c = 0; c < 3; ++c)
+        if (!(dof & (kFixWx << c))) w[c] += spin_kick * moment[c];
+      if (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0)
+        bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
     }
-    const double spin_kick = dt_v / bd.inertia[b][0];
-    for (int c = 0; c < 3; ++c)
-      if (!(dof & (kFixWx << c))) w[c] += spin_kick * moment[c];
-    if (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0)
-      bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
+    if (s.quench) zero_free_velocities(bd, b);
   }
 }
 

@@ -12,7 +12,7 @@ namespace dem::core {
 Measures measure(const State& s, Collectives& col) {
   const BodyStore& bd = s.bodies;
   const PebbleStore& pb = s.pebbles;
-  enum { kKinetic, kUnbalanced, kContactForce, kSums };
+  enum { kKinetic, kUnbalanced, kContactForce, kFreeMass, kFreeMv2, kSums };
   std::array<ExactSum, kSums> sums;
   std::int64_t n_bodies = 0, n_contacts = 0, n_wall = 0;
   double max_force = 0.0, max_speed2 = 0.0;
@@ -26,6 +26,8 @@ Measures measure(const State& s, Collectives& col) {
     if (bd.dof[b] == kFixAll) continue;
     ++n_bodies;
     sums[kUnbalanced].add(bd.f[b].norm());
+    sums[kFreeMass].add(bd.mass[b]);
+    sums[kFreeMv2].add(bd.mass[b] * bd.v[b].squaredNorm());
   }
   const PairList& pl = s.pairs;
   std::int64_t n_candidates = 0;
@@ -53,7 +55,7 @@ Measures measure(const State& s, Collectives& col) {
   std::int64_t n_bonds = 0;
   for (std::size_t k = 0; k < s.bonds.size(); ++k) {
     if (s.bonds.bonds[k].state != BondState::kBonded ||
-        static_cast<std::size_t>(pb.body[s.bonds.pebble1[k]]) >= bd.n_owned)
+        !of_owned_body(pb, s.bonds.pebble1[k], bd.n_owned))
       continue;
     ++n_bonds;
     sums[kContactForce].add(s.bonds.slot[k].force.norm());
@@ -70,6 +72,8 @@ Measures measure(const State& s, Collectives& col) {
   m.kinetic_energy = sums[kKinetic].value();
   m.max_contact_force = col.max(max_force);
   m.max_speed = std::sqrt(col.max(max_speed2));
+  const double free_mass = sums[kFreeMass].value();
+  m.rms_speed = free_mass > 0.0 ? std::sqrt(sums[kFreeMv2].value() / free_mass) : 0.0;
   const std::int64_t all_contacts = m.contacts + m.wall_contacts + col.sum(n_bonds);
   m.mean_unbalanced_force = m.bodies > 0 ? sums[kUnbalanced].value() / m.bodies : 0.0;
   m.mean_contact_force = all_contacts > 0 ? sums[kContactForce].value() / all_contacts : 0.0;

@@ -1,5 +1,5 @@
 // Global measurements of the state, all reduced exactly (same bits on any rank count):
-// kinetic energy, PFC's unbalanced-force ratio (mean unbalanced body force / mean contact force,
+// kinetic energy, the bodies' rms speed (a stage's stop_speed), PFC's unbalanced-force ratio (mean unbalanced body force / mean contact force,
 // the paper's equilibrium criterion, 1e-5), mean and max contact force, contact counts and the
 // coordination number. A contact between two pebbles is counted once, on the rank that owns the
 // pebble with the lower key; a wall contact on the owner of its pebble.
@@ -24,6 +24,7 @@ struct Measures {
   double unbalanced_ratio = 0.0;    // mean unbalanced / mean contact force (inf without contacts)
   double coordination = 0.0;        // 2 * contacts / bodies
   double max_speed = 0.0;
+  double rms_speed = 0.0;           // sqrt(sum m v^2 / sum m) over free bodies, m/s (0 if none)
   double imbalance = 1.0;          // max / mean owned pebbles per rank
 };
 

@@ -49,6 +49,9 @@ struct State {
   Vec3 gravity = Vec3::Zero();
   double skin = 0.0;
   double local_damping_override = -1.0;  // < 0: each material's own alpha
+  // Static relaxation: the free velocity and spin components are zeroed after every step, so
+  // each step moves a body by F dt^2 / m (steepest descent) and no momentum builds up.
+  bool quench = false;
   TimeStepControl dt_control;
   double dt = 0.0;
   double dt_prev = 0.0;  // step before (leapfrog with a variable step)

@@ -164,10 +164,12 @@ struct StageConfig {
   std::int64_t max_steps = -1;     // < 0: unlimited
   double max_time = -1.0;          // simulated seconds in this stage; < 0: unlimited
   double stop_ratio = -1.0;        // unbalanced-force ratio tolerance; < 0: not used
+  double stop_speed = -1.0;        // m/s: rms speed of the free bodies; < 0: not used
   std::int64_t min_steps = 0;
   std::int64_t check_interval = 10;  // steps between ratio checks
   std::optional<double> local_damping;
   std::optional<core::Vec3> gravity;
+  bool quench = false;  // velocities zeroed after every step (core::State::quench)
   std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
   std::map<std::string, core::Vec3> wall_velocities;
   std::map<std::string, double> wall_ramps;  // s: the velocity rises as 1/2 (1 - cos(pi t / T))

@@ -616,8 +616,11 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     s.stop_ratio = t.number("stop_ratio", -1.0);
     t.require(s.stop_ratio == -1.0 || (s.stop_ratio > 0.0 && s.stop_ratio < 1.0), "stop_ratio",
               "must be in (0, 1) (unbalanced-force ratio, e.g. 1e-5)");
+    s.stop_speed = t.number("stop_speed", -1.0);
+    t.require(s.stop_speed == -1.0 || s.stop_speed > 0.0, "stop_speed",
+              "must be > 0 (m/s, rms speed of the free bodies)");
     if (s.max_steps < 0 && s.max_time < 0.0)
-      t.fail("name", "a stage needs max_steps or max_time (a bound, also with stop_ratio)");
+      t.fail("name", "a stage needs max_steps or max_time (a bound, also with stop_ratio or stop_speed)");
     s.min_steps = t.integer("min_steps", 0);
     t.require(s.min_steps >= 0, "min_steps", "must be >= 0");
     s.check_interval = t.integer("check_interval", 10);
@@ -628,6 +631,7 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     }
     if (t.has("gravity")) s.gravity = t.vec3("gravity");
     s.timed = t.boolean("timed", false);
+    s.quench = t.boolean("quench", false);
     if (t.has("replace_spheres")) s.replace = read_replacement(t, "replace_spheres", c);
     if (auto mats = t.table("materials")) {
       for (const std::string& name : mats->keys()) {

@@ -41,6 +41,7 @@
 //                wall_seconds, jobs, completed_names, completed_end_reasons, selection_names,
 //                snapshot_files (one per line); datasets completed_steps (S, int64),
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
+//                completed_rms_speed (S; optional: older files lack it, read as NaN),
 //                selection_first (nsel+1, int64), selection_gid (int64),
 //                report_rows (R×report_columns; attrs report_columns, report_events (JSON)),
 //                report_reference (M×8, optional: footing report), snapshot_step (int64), snapshot_time

@@ -1,6 +1,7 @@
 // read_checkpoint and describe_checkpoint (io/checkpoint.hpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -314,9 +315,15 @@ CaseProgress read_progress(const CheckpointFile& f) {
   const auto time = f.doubles("case/completed_time", 1, s);
   const auto wall = f.doubles("case/completed_wall_seconds", 1, s);
   const auto measures = f.doubles("case/completed_measures", 12, s);
-  for (std::int64_t k = 0; k < s; ++k)
+  // Written since 2026-12-17; an older checkpoint's stages have no recorded rms speed.
+  const auto rms_speed = f.has("case/completed_rms_speed")
+                             ? f.doubles("case/completed_rms_speed", 1, s)
+                             : std::vector<double>(s, std::numeric_limits<double>::quiet_NaN());
+  for (std::int64_t k = 0; k < s; ++k) {
     p.completed.push_back(
         {names[k], reasons[k], steps[k], time[k], wall[k], measures_from_row(&measures[12 * k])});
+    p.completed.back().final.rms_speed = rms_speed[k];
+  }
   p.selection_names = f.lines_attribute("/case", "selection_names");
   const auto nsel = static_cast<std::int64_t>(p.selection_names.size());
   const auto first = f.int64s("case/selection_first", 1, nsel + 1);

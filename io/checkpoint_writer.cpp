@@ -149,9 +149,7 @@ class PairSource {
   static bool less(const R& a, const R& b) { return by_keys(a, b); }
 
  protected:
-  bool owned(int pebble) const {  // -1: a broken bond's pebble beyond the ghost reach
-    return pebble >= 0 && static_cast<std::size_t>(s_.pebbles.body[pebble]) < s_.bodies.n_owned;
-  }
+  bool owned(int pebble) const { return core::of_owned_body(s_.pebbles, pebble, s_.bodies.n_owned); }
   const core::State& s_;
 };
 
@@ -553,8 +551,9 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
 
   std::vector<std::string> names, reasons;
   std::vector<std::int64_t> steps;
-  std::vector<double> time, wall, measures;
+  std::vector<double> time, wall, measures, rms_speed;
   for (const CompletedStage& c : p.completed) {
+    rms_speed.push_back(c.final.rms_speed);
     names.push_back(c.name);
     reasons.push_back(c.end_reason);
     steps.push_back(c.steps);
@@ -569,6 +568,7 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   write_replicated(comm, rank, g.get(), xfer, "completed_time", Type::kFloat64, 1, time);
   write_replicated(comm, rank, g.get(), xfer, "completed_wall_seconds", Type::kFloat64, 1, wall);
   write_replicated(comm, rank, g.get(), xfer, "completed_measures", Type::kFloat64, 12, measures);
+  write_replicated(comm, rank, g.get(), xfer, "completed_rms_speed", Type::kFloat64, 1, rms_speed);
 
   std::vector<std::int64_t> sel_first{0}, sel_gid;
   for (const auto& gids : p.selection_gids) {

@@ -6,11 +6,13 @@ usage: make_case.py            (rewrites the files next to this script)
 A rigid box with frictionless walls, filled layer by layer by the undercompaction method
 (MODELS.md e; Jiang et al. 2003): each layer's spheres are generated at random above the last
 layer, a platen of its own compresses them to the layer's undercompacted height h_i, the spheres
-become clumps (clump runs), and the layer is cycled with gravity and friction off until the
-replacement's overlaps have relaxed. At each geogrid level a sheet is generated between two
+become clumps (clump runs), and the layer is cycled with gravity and friction off and the
+velocities zeroed every step (quench) while the replacement's overlaps relax, so they push apart
+without setting the bed in motion. At each geogrid level a sheet is generated between two
 temporary walls, which are removed as the next layer is poured. The surface is then compacted by
-a servo platen on the frictionless particles, friction is switched on and the box cycled to
-equilibrium; the platen goes and a rough square footing is pushed down at a constant rate until
+a servo platen on the frictionless particles until the bed's collapse has slowed (rms speed
+compact_speed), friction is switched on and the box cycled to equilibrium (ratio stop_ratio or
+the bed at rest, rms speed settle_speed: 1% of the load rate); the platen goes and a rough square footing is pushed down at a constant rate until
 its pressure passes 6 MPa ([report] kind = "footing").
 
 Quarter models (the paper's Fig 13) put the footing at the corner x = y = 0, where the walls are
@@ -176,11 +178,12 @@ velocity = [0.0, 0.0, {-p["press_velocity"]:g}]
             stage += f"[stages.walls.{w}]\nactive = false\n"
         stages.append(stage)
         stage = f"""[[stages]]
-name = "relax_{i}"       # {"spheres -> clumps, " if clumps else ""}no gravity, no friction: the overlaps relax
+name = "relax_{i}"       # {"spheres -> clumps, " if clumps else ""}no gravity, no friction, velocities zeroed: the overlaps relax
 max_time = {p["relax_time"]:g}
 stop_ratio = 1e-3
 min_steps = 200
 gravity = [0.0, 0.0, 0.0]
+quench = true
 [stages.materials.limestone]
 friction = 0.0
 """
@@ -232,8 +235,10 @@ active = false
     off_text = "".join(f"[stages.walls.{w}]\nactive = false\n" for w in last_off)
     area = Lx * Ly
     stages.append(f"""[[stages]]
-name = "compact"         # surface pressure by a servo platen on the frictionless particles
+name = "compact"         # surface pressure by a servo platen on the frictionless particles, until the bed's collapse has slowed
 max_time = {p["compact_time"]:g}
+stop_speed = {p["compact_speed"]:g}
+min_steps = 500
 [stages.materials.limestone]
 friction = 0.0
 [stages.walls.top]
@@ -244,9 +249,10 @@ max_velocity = 0.5
 area = {area:.9g}
 {off_text}
 [[stages]]
-name = "friction_on"     # friction on, cycled to equilibrium under the surface pressure
+name = "friction_on"     # friction on, cycled to equilibrium under the surface pressure: forces balanced or the bed at rest
 max_time = {p["settle_time"]:g}
 stop_ratio = {p["stop_ratio"]:g}
+stop_speed = {p["settle_speed"]:g}
 min_steps = 500
 [stages.walls.top.servo]
 stress_kPa = {p["surface_kPa"]:g}
@@ -306,19 +312,19 @@ checkpoint_seconds = 600
 
 
 COMMON = dict(porosity=0.40, u1=0.10, power=1.0, friction=0.32, grid_mass_scale=100.0,
-              press_velocity=1.0, relax_time=0.03, grid_time=0.02, compact_time=0.1,
-              settle_time=0.2, stop_ratio=1e-4, surface_kPa=20.0, skin=0.002,
+              press_velocity=1.0, relax_time=0.03, grid_time=0.02, compact_time=1.0,
+              compact_speed=0.01, settle_time=0.3, stop_ratio=1e-4, settle_speed=5e-4, surface_kPa=20.0, skin=0.002,
               max_settlement=0.1, series_interval=200)
 
 CASES = [
     # The README's default job: a small quarter box of coarse clumps, N = 1 (minutes on 2 cores).
     dict(COMMON, name="footing_default", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
-         settle_time=0.1, max_settlement=0.06),
+         compact_time=0.5, max_settlement=0.06),
     # CI regression: thinner still.
     dict(COMMON, name="footing_mini", quarter=True, Lx=0.2, Ly=0.2, H=0.15, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
-         settle_time=0.05, max_settlement=0.025, relax_time=0.03, compact_time=0.05,
+         settle_time=0.1, max_settlement=0.025, relax_time=0.03, compact_time=0.05,
          press_velocity=2.0),
 ]
 # Quarter models at the paper's particle size (22.65 mm), N = 0..3, spheres and clumps.

@@ -87,7 +87,7 @@ set_tests_properties(equivalence_direct_shear_np1_np2 PROPERTIES
 # layer's compaction (1 -> 2) and of the loading (2 -> 1).
 add_test(NAME equivalence_footing_np1_np2
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml 1 2 1>2@15000 2>1@48500 --
+                 ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml 1 2 1>2@15000 2>1@45500 --
                  --set stages.relax_1.max_time=0.005 --set stages.relax_2.max_time=0.005
                  --set stages.relax_3.max_time=0.005 --set stages.grid_1.max_time=0.005
                  --set stages.compact.max_time=0.005 --set stages.friction_on.max_time=0.005

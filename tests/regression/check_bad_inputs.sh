@@ -88,6 +88,7 @@ stop_stress_unknown_wall  | 2 | check @C@/../../../cases/footing/mini.toml --set
 stop_stress_zero_area     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.load.stop_wall_stress.area=0.0 | key 'stages[10].stop_wall_stress.area' = 0.0 ;; must be > 0 (m^2)
 place_above_negative      | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.footing.place_above=-0.001 | key 'stages[9].walls.footing.place_above' = -0.001 ;; must be >= 0 (m)
 place_above_plane         | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.top.place_above=0.001 | key 'stages[9].walls.top.place_above' ;; applies to a mesh wall
+stop_speed_zero           | 2 | check @C@/../../../cases/footing/mini.toml --set stages.compact.stop_speed=0 | key 'stages[7].stop_speed' = 0 ;; must be > 0 (m/s
 mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
 replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
 footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry

@@ -12,9 +12,10 @@ import json
 import os
 import sys
 
-# mini.toml, recorded 2026-12-16 with the footing set down on the bed (place_above, REPORT.md): the
+# mini.toml, recorded 2026-12-17 with quenched relaxation and the settling stages ending on the
+# bed's motion (REPORT.md), the footing set down on the bed (place_above): the
 # largest footing pressure over the 24 mm.
-REFERENCE_PRESSURE_MPA = 0.542
+REFERENCE_PRESSURE_MPA = 0.385
 PRESSURE_BAND = 0.25           # the coarse bed is noisy: a change by more than 25% is a regression
 
 from checks import check, finish  # noqa: E402 (tests/regression/checks.py)
@@ -29,6 +30,9 @@ ends = {st["name"]: st["end_reason"] for st in s["stages"]}
 check(s["report"]["kind"] == "footing", "report kind footing")
 check(ends["approach"] == "stop_wall_stress", f"the footing approach stops on contact ({ends['approach']})")
 check(all(ends[f"fill_{i}"] == "max_time" for i in (1, 2, 3)), "every layer pressed to its height")
+# The relaxations are quenched (velocities zeroed every step): each ends with the bed at rest.
+relax = [st["final"]["rms_speed"] for st in s["stages"] if st["name"].startswith("relax_")]
+check(len(relax) == 3 and all(v == 0.0 for v in relax), f"every relaxation ends at rest (rms speeds {relax})")
 
 # Every layer and the sheet entered the run: bodies = 3 layers + the geogrid particles.
 rows = list(csv.DictReader(open(f"{run}/series.csv")))
