@@ -321,6 +321,11 @@ CASES = [
     dict(COMMON, name="footing_default", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
          compact_time=0.5, max_settlement=0.06),
+    # Its unreinforced twin (N = 0): the bearing capacity ratio of the default, and a bed without
+    # the density-scaled sheet for the quasi-static checks.
+    dict(COMMON, name="footing_default_n0", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
+         radius=0.015, footing=0.076, grids=0, particles="clumps", velocity=0.1,
+         compact_time=0.5, max_settlement=0.06),
     # CI regression: thinner still.
     dict(COMMON, name="footing_mini", quarter=True, Lx=0.2, Ly=0.2, H=0.15, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
