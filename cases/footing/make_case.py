@@ -52,6 +52,30 @@ def plane(name, point, normal, material="box", active=True):
     return s + ("" if active else "active = false\n") + "\n"
 
 
+def load_stage(p, a):
+    return f"""[[stages]]
+name = "load"            # the footing at {p["velocity"]:g} m/s until its pressure passes 6 MPa
+max_time = {p["max_settlement"] / p["velocity"]:.6g}
+stop_wall_stress = {{ wall = "footing", stress_kPa = 6100.0, area = {a * a:.9g} }}
+[stages.walls.footing]
+velocity = [0.0, 0.0, {-p["velocity"]:g}]
+ramp_time = {0.002 / p["velocity"]:.6g}
+"""
+
+
+def hold_stage(p, a):
+    """The footing held at a constant pressure by a servo: does the bed under it come to rest?"""
+    return f"""[[stages]]
+name = "load"            # the footing held at {p["hold_kPa"]:g} kPa by a servo (creep check)
+max_time = {p["hold_time"]:g}
+[stages.walls.footing.servo]
+stress_kPa = {p["hold_kPa"]:g}
+max_velocity = {p["velocity"]:g}
+area = {a * a:.9g}
+push_direction = [0.0, 0.0, -1.0]
+"""
+
+
 def make_config(p):
     """p: dict of the case parameters (see CASES)."""
     Lx, Ly, H, r = p["Lx"], p["Ly"], p["H"], p["radius"]
@@ -69,7 +93,7 @@ def make_config(p):
     lines = [f"""# Footing on geogrid-reinforced crushed limestone (Gao & Meguid 2018, section 4, Fig 13):
 # {"quarter model" if quarter else "full box"} {Lx:g} x {Ly:g} m, fill {H:g} m in {n} layers of
 # {per_layer} {2e3 * r:.2f} mm spheres{" replaced by clumps" if clumps else ""}, N = {grids} geogrid
-# layer(s), footing {1e3 * a:.0f} x {1e3 * a:.0f} mm at {p["velocity"]:g} m/s to 6 MPa.
+# layer(s), footing {1e3 * a:.0f} x {1e3 * a:.0f} mm {f"held at {p['hold_kPa']:g} kPa for {p['hold_time']:g} s" if "hold_kPa" in p else f"at {p['velocity']:g} m/s to 6 MPa"}.
 # Written by make_case.py (which explains the stages); cases/footing/REPORT.md.
 [case]
 name = "{p["name"]}"
@@ -271,14 +295,7 @@ active = true
 place_above = 0.001
 velocity = [0.0, 0.0, {-p["velocity"]:g}]
 
-[[stages]]
-name = "load"            # the footing at {p["velocity"]:g} m/s until its pressure passes 6 MPa
-max_time = {p["max_settlement"] / p["velocity"]:.6g}
-stop_wall_stress = {{ wall = "footing", stress_kPa = 6100.0, area = {a * a:.9g} }}
-[stages.walls.footing]
-velocity = [0.0, 0.0, {-p["velocity"]:g}]
-ramp_time = {0.002 / p["velocity"]:.6g}
-""")
+""" + (load_stage(p, a) if "hold_kPa" not in p else hold_stage(p, a)))
     # Selections: the soil near the footing (Fig 15), each geogrid sheet (Figs 16-17).
     near = p.get("near", 4 * a)
     if quarter:
@@ -326,6 +343,10 @@ CASES = [
     dict(COMMON, name="footing_default_n0", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
          radius=0.015, footing=0.076, grids=0, particles="clumps", velocity=0.1,
          compact_time=0.5, max_settlement=0.06),
+    # The same bed (same seed and stages), the footing held at 150 kPa for 0.6 s instead of driven.
+    dict(COMMON, name="footing_default_n0_hold", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
+         radius=0.015, footing=0.076, grids=0, particles="clumps", velocity=0.1,
+         compact_time=0.5, max_settlement=0.06, hold_kPa=150.0, hold_time=0.6),
     # CI regression: thinner still.
     dict(COMMON, name="footing_mini", quarter=True, Lx=0.2, Ly=0.2, H=0.15, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
