@@ -250,9 +250,9 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     ++result.steps;
     result.time += s.dt;
     const bool series_due = s.step % out.series_interval == 0;
-    const bool ratio_due = (stage.stop_ratio > 0.0 || stage.stop_speed > 0.0) &&
+    const bool check_due = (stage.stop_ratio > 0.0 || stage.stop_speed > 0.0) &&
                            result.steps >= stage.min_steps && result.steps % stage.check_interval == 0;
-    if (series_due || ratio_due) {
+    if (series_due || check_due) {
       const core::Measures m = core::measure(s, run.collectives);
       ratio = m.unbalanced_ratio;
       if (series_due) {
@@ -262,11 +262,11 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
         write_series_row(run, m, sm);
         record_report_row(run, index, &sm);
       }
-      if (ratio_due && stage.stop_ratio > 0.0 && m.unbalanced_ratio <= stage.stop_ratio) {
+      if (check_due && stage.stop_ratio > 0.0 && m.unbalanced_ratio <= stage.stop_ratio) {
         result.end_reason = "stop_ratio";
         break;
       }
-      if (ratio_due && stage.stop_speed > 0.0 && m.rms_speed <= stage.stop_speed) {
+      if (check_due && stage.stop_speed > 0.0 && m.rms_speed <= stage.stop_speed) {
         result.end_reason = "stop_speed";
         break;
       }

@@ -1,5 +1,5 @@
 // Pieces of the case-config reader (io/case_config_reader.cpp) shared with the files that read
-// one section each (io/report_config_reader.cpp: [report]).
+// some sections each (io/report_config_reader.cpp: [report]; io/bond_selection_config_reader.cpp).
 #pragma once
 #include <algorithm>
 #include <string>
@@ -21,6 +21,11 @@ bool has_named(const std::vector<Named>& entries, const std::string& name) {
 core::BoxRegion read_box(const TomlTable& parent, const std::string& key);
 // Index of the [[walls]] entry of that name, -1 if none.
 int wall_index(const CaseConfig& c, const std::string& name);
+// [[bond_models]], explicit [[bonds]] (after [[bodies]]) and [[selections]]
+// (io/bond_selection_config_reader.cpp).
+void read_bond_models(const TomlTable& top, CaseConfig& c);
+void read_explicit_bonds(const TomlTable& top, CaseConfig& c);
+void read_selections(const TomlTable& top, CaseConfig& c);
 // [report] (docs/CONFIG.md), after [[walls]], [[selections]] and [[stages]] are read.
 void read_report(const TomlTable& top, CaseConfig& c);
 
