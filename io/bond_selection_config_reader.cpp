@@ -1,6 +1,9 @@
 // [[bond_models]], explicit [[bonds]] and [[selections]] of a case config (docs/CONFIG.md);
 // called by read_case_config (io/case_config_reader.cpp) after [[bodies]] are read.
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <string>
 
 #include "io/case_config.hpp"
