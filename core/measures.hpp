@@ -1,8 +1,9 @@
 // Global measurements of the state, all reduced exactly (same bits on any rank count):
 // kinetic energy, the bodies' rms speed (a stage's stop_speed), PFC's unbalanced-force ratio
 // (mean unbalanced body force / mean contact force, the paper's equilibrium criterion, 1e-5),
-// mean and max contact force, contact counts and the coordination number. A contact between two pebbles is counted once, on the rank that owns the
-// pebble with the lower key; a wall contact on the owner of its pebble.
+// mean and max contact force, contact counts and the coordination number. A contact between two
+// pebbles is counted once, on the rank that owns the pebble with the lower key; a wall contact on
+// the owner of its pebble.
 #pragma once
 #include <cstdint>
 #include <string>
