@@ -94,6 +94,8 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
     p.stage_steps = current->steps;
     p.stage_time = current->time;
     p.stage_wall_seconds = current->wall_seconds;
+    if (current->travel_start.allFinite())
+      p.stage_travel_start.assign(current->travel_start.data(), current->travel_start.data() + 3);
   }
   for (const StageResult& r : run.completed)
     p.completed.push_back({r.name, r.end_reason, r.steps, r.time, r.wall_seconds, r.final});

@@ -35,6 +35,50 @@ const double* find_pose(const std::vector<double>& poses, core::Gid g) {
 
 core::Quat quat_of(const double* p) { return core::Quat(p[4], p[5], p[6], p[7]); }
 
+// A maintained-load test (ASTM D1194; the paper's "small load increments"): every stage from the
+// load stage on that holds the footing by a servo is one load, and its end point (the stage's
+// last row) a point of the rate-free curve. The load is "settled" if the bed came to rest under
+// it (the stage ended on stop_speed or stop_ratio), "plunged" if the footing ran through its
+// stop_wall_travel, else "creeping" (the stage reached its time or step bound still moving).
+void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std::vector<std::vector<double>>& rows,
+                    const std::vector<std::string>& end_reasons, int w, double z0, json& j) {
+  const io::ReportConfig& r = c.report;
+  std::vector<double> target, pressure, settlement;
+  std::vector<std::string> state;
+  for (std::size_t k = r.load_stage; k < end_reasons.size() && k < c.stages.size(); ++k) {
+    const auto servo = c.stages[k].wall_servos.find(r.footing);
+    if (servo == c.stages[k].wall_servos.end()) continue;
+    const std::vector<double>* last = nullptr;
+    for (const std::vector<double>& row : rows)
+      if (row[ReportRowLayout::kStage] == static_cast<double>(k)) last = &row;
+    if (!last) continue;
+    target.push_back(servo->second.target_stress / 1e6);
+    pressure.push_back((*last)[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
+    settlement.push_back((z0 - wall_origin(L, *last, w).z()) * 1e3);
+    const std::string& why = end_reasons[k];
+    state.push_back(why == "stop_speed" || why == "stop_ratio" ? "settled"
+                    : why == "stop_wall_travel"                ? "plunged"
+                                                               : "creeping");
+  }
+  if (target.empty()) return;
+  j["held_target_MPa"] = target;
+  j["held_pressure_MPa"] = pressure;
+  j["held_settlement_mm"] = settlement;
+  j["held_state"] = state;
+  // The bearing capacity lies between the last load held and the first the footing plunged
+  // under (null: it plunged under none).
+  double held = 0.0;
+  json plunged = nullptr;
+  for (std::size_t k = 0; k < target.size(); ++k) {
+    if (state[k] == "plunged") {
+      plunged = target[k];
+      break;
+    }
+    held = target[k];
+  }
+  j["capacity_bracket_MPa"] = {held, plunged};
+}
+
 }  // namespace
 
 std::vector<double> footing_poses(const io::CaseConfig& c, const std::vector<Selection>& selections,
@@ -101,7 +145,7 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
   std::vector<double> pressure, settlement;
   double z0 = std::nan("");
   for (std::size_t i = reference_row(rows, r.load_stage); i < rows.size(); ++i) {
-    if (rows[i][ReportRowLayout::kStage] != r.load_stage) continue;
+    if (rows[i][ReportRowLayout::kStage] < r.load_stage) continue;
     const double fn = rows[i][L.wall(w, ReportRowLayout::kNormalForce)];
     const double z = wall_origin(L, rows[i], w).z();
     if (std::isnan(z0) && fn > 0.0) z0 = z;
@@ -119,6 +163,7 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
   j["settlement_at_MPa"] = at;
   j["max_pressure_MPa"] = pressure.empty() ? 0.0 : *std::max_element(pressure.begin(), pressure.end());
   j["final_settlement_mm"] = settlement.empty() ? 0.0 : settlement.back();
+  if (!std::isnan(z0)) add_held_loads(c, L, rows, end.stage_end_reasons, w, z0, j);
   // Against the state as the load stage began: geogrid layers and particle rotations.
   if (reference.empty()) return j;
   std::vector<json> max_disp, max_strain;

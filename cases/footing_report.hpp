@@ -2,9 +2,12 @@
 // the load-settlement curve of the footing wall, the settlement at given pressures, and, against
 // the state as the load stage began, the largest downward displacement of each geogrid layer, the
 // largest tensile bond strain in it, and the classes of soil particle rotation (< 0.2°, 0.2-1°,
-// > 1°, Fig 15).
+// > 1°, Fig 15). A maintained-load test (the footing held by a servo in the load stage and the
+// stages after it, one load each) also gives each load's end point and the bracket of loads in
+// which the bed stopped holding.
 #pragma once
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +27,7 @@ std::vector<double> footing_poses(const io::CaseConfig& config, const std::vecto
 struct FootingEnd {
   std::vector<double> poses;        // footing_poses at the end
   std::vector<double> layer_strain; // per geogrid layer: largest axial strain of its intact bonds
+  std::vector<std::string> stage_end_reasons;  // of the stages run, in order (held loads)
 };
 FootingEnd footing_end(const io::CaseConfig& config, const std::vector<Selection>& selections,
                        const core::State& state, core::Collectives& collectives);

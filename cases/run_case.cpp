@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -204,6 +205,11 @@ std::vector<io::SnapshotEntry> surviving_snapshots(const Prepared& p) {
   return kept;
 }
 
+// Whether stage `stage` ending as r ends the whole run (its end_run_on).
+bool ends_run(const io::StageConfig& stage, const std::string& end_reason) {
+  return std::find(stage.end_run_on.begin(), stage.end_run_on.end(), end_reason) != stage.end_run_on.end();
+}
+
 // Rank 0 (even with --quiet): where the checkpoint is and how to continue.
 void print_stop(const RunContext& run, const RunOptions& o, const CheckpointControl& checkpoints,
                 const std::string& stage) {
@@ -301,13 +307,20 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
                   r.name.c_str(), r.source.c_str(), r.pebbles, r.union_volume / r.mass_volume,
                   r.max_surface_deviation_relative, r.seconds);
   if (!p.restarted) write_snapshot(run);
-  const std::size_t first = p.restarted ? static_cast<std::size_t>(p.progress.stage) : 0;
+  std::size_t first = p.restarted ? static_cast<std::size_t>(p.progress.stage) : 0;
+  // A checkpoint written as a run-ending stage ended: nothing is left to run.
+  if (first > 0 && !run.completed.empty() && first - 1 < p.config.stages.size() &&
+      ends_run(p.config.stages[first - 1], run.completed.back().end_reason))
+    first = p.config.stages.size();
   for (std::size_t k = first; k < p.config.stages.size(); ++k) {
     StageResult resume;
     const bool resuming = p.restarted && k == first && p.progress.stage_steps > 0;
-    if (resuming)
+    if (resuming) {
       resume = {p.progress.stage_name, p.progress.stage_steps, p.progress.stage_time,
                 p.progress.stage_wall_seconds, "", {}};
+      if (p.progress.stage_travel_start.size() == 3)
+        resume.travel_start = core::Vec3(p.progress.stage_travel_start.data());
+    }
     const StageResult r = run_stage(run, k, resuming ? &resume : nullptr);
     if (r.end_reason == "interrupted") {
       print_stop(run, o, checkpoints, r.name);
@@ -328,6 +341,12 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
       print_stop(run, o, checkpoints, r.name);
       return;
     }
+    if (ends_run(p.config.stages[k], r.end_reason)) {
+      if (run.verbose)
+        std::printf("[%s] ended by %s: the run ends here (end_run_on); %zu later stage(s) not run\n",
+                    r.name.c_str(), r.end_reason.c_str(), p.config.stages.size() - k - 1);
+      break;
+    }
   }
   write_snapshot(run);
   const double wall_seconds =
@@ -343,7 +362,10 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   add_bond_summary(summary, p.state, col);
   if (!p.config.report.kind.empty()) {
     FootingEnd footing;
-    if (p.config.report.kind == "footing") footing = footing_end(p.config, p.built.selections, p.state, col);
+    if (p.config.report.kind == "footing") {
+      footing = footing_end(p.config, p.built.selections, p.state, col);
+      for (const StageResult& r : run.completed) footing.stage_end_reasons.push_back(r.end_reason);
+    }
     const nlohmann::json report = make_report(p.config, p.built.selections, p.state, run.report_rows,
                                               run.fabric_events, run.report_reference, &footing);
     summary["report"] = report;

@@ -236,7 +236,10 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
   if (resume) {
     result.steps = resume->steps;
     result.time = resume->time;
+    result.travel_start = resume->travel_start;
   }
+  if (stage.stop_travel_wall >= 0 && !result.travel_start.allFinite())
+    result.travel_start = s.walls[stage.stop_travel_wall].origin;  // (a restart from an older file: here)
   const double wall_before = resume ? resume->wall_seconds : 0.0;
   const auto start = Clock::now();
   auto last_print = start;
@@ -277,6 +280,11 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
         result.end_reason = "stop_wall_stress";
         break;
       }
+    }
+    if (stage.stop_travel_wall >= 0 && result.steps % stage.check_interval == 0 &&
+        (s.walls[stage.stop_travel_wall].origin - result.travel_start).norm() >= stage.stop_travel) {
+      result.end_reason = "stop_wall_travel";  // wall positions are the same on every rank
+      break;
     }
     if (out.snapshot_interval > 0 && s.step % out.snapshot_interval == 0) write_snapshot(run);
     record_fabric(run, fabric);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <mpi.h>
 
+#include <limits>
 #include <string>
 
 #include "cases/case_builder.hpp"
@@ -25,6 +26,8 @@ struct StageResult {
   double wall_seconds = 0.0;
   std::string end_reason;  // "stop_ratio", "max_steps", "max_time"; "interrupted": to continue
   core::Measures final;
+  // The stop_wall_travel wall's reference point as the stage began (NaN: none).
+  core::Vec3 travel_start = core::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 class CheckpointControl;

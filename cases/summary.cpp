@@ -73,6 +73,10 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
       if (sc.name == r.name && sc.timed) timed_steps += r.steps, timed_seconds += col.max(r.wall_seconds);
   }
   j["stages"] = st;
+  // Stages a run-ending stage (end_run_on) left out.
+  json not_run = json::array();
+  for (std::size_t k = stages.size(); k < c.stages.size(); ++k) not_run.push_back(c.stages[k].name);
+  j["stages_not_run"] = not_run;
   if (timed_steps > 0) {
     j["timed_steps"] = timed_steps;
     j["timed_seconds"] = timed_seconds;

@@ -170,6 +170,9 @@ struct StageConfig {
   std::optional<double> local_damping;
   std::optional<core::Vec3> gravity;
   bool quench = false;  // velocities zeroed after every step (core::State::quench)
+  // End reasons that end the whole run with this stage (later stages are not run): a
+  // maintained-load test stops at the first load the bed cannot hold ("max_time").
+  std::vector<std::string> end_run_on;
   std::map<std::string, std::map<std::string, double>> material_overrides;  // name -> key -> value
   std::map<std::string, core::Vec3> wall_velocities;
   std::map<std::string, double> wall_ramps;  // s: the velocity rises as 1/2 (1 - cos(pi t / T))
@@ -182,6 +185,10 @@ struct StageConfig {
   // loaded to a pressure. Checked every check_interval steps; wall < 0: not used.
   int stop_wall = -1;
   double stop_stress = 0.0, stop_area = 0.0;
+  // Ends the stage when this wall's reference point is stop_travel (m) or more from where it was
+  // as the stage began: a footing plunging under a held load. stop_travel_wall < 0: not used.
+  int stop_travel_wall = -1;
+  double stop_travel = 0.0;
   std::map<std::string, SelectionAction> selection_actions;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
   ClumpReplacement replace;  // at the start of the stage, every sphere becomes a clump

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/body_store.hpp"
@@ -632,6 +633,14 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     if (t.has("gravity")) s.gravity = t.vec3("gravity");
     s.timed = t.boolean("timed", false);
     s.quench = t.boolean("quench", false);
+    if (t.has("end_run_on")) {
+      s.end_run_on = t.strings("end_run_on");
+      static const char* reasons[] = {"stop_ratio", "stop_speed", "stop_wall_stress", "stop_wall_travel",
+                                      "max_steps", "max_time"};
+      for (const std::string& r : s.end_run_on)
+        t.require(std::find(std::begin(reasons), std::end(reasons), r) != std::end(reasons), "end_run_on",
+                  str("'", r, "' is not an end reason (stop_ratio stop_speed stop_wall_stress stop_wall_travel max_steps max_time)"));
+    }
     if (t.has("replace_spheres")) s.replace = read_replacement(t, "replace_spheres", c);
     if (auto mats = t.table("materials")) {
       for (const std::string& name : mats->keys()) {
@@ -702,6 +711,13 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       stop->require(s.stop_stress > 0.0, "stress_kPa", "must be > 0 (compression on the wall)");
       s.stop_area = stop->number("area");
       stop->require(s.stop_area > 0.0, "area", "must be > 0 (m^2): the loaded area");
+      stop->finish();
+    }
+    if (auto stop = t.table("stop_wall_travel")) {
+      s.stop_travel_wall = wall_index(c, stop->string("wall"));
+      stop->require(s.stop_travel_wall >= 0, "wall", "names no [[walls]] entry");
+      s.stop_travel = stop->number("distance");
+      stop->require(s.stop_travel > 0.0, "distance", "must be > 0 (m): the wall's travel since the stage began");
       stop->finish();
     }
     t.finish();

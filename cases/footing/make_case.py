@@ -76,6 +76,50 @@ push_direction = [0.0, 0.0, -1.0]
 """
 
 
+def ladder_stages(p, a):
+    """A maintained-load test (ASTM D1194; the paper's "small load increments"): the footing is
+    held by a servo at each load in turn until the bed comes to rest (rms speed hold_speed) or
+    hold_time passes (the load is then held creeping); the first load under which the footing
+    plunges (sinks plunge B, B its width, within the hold: a tenth) ends the run. [report] gives each
+    load's end point and the bracket of the capacity."""
+    width = 2 * a if p["quarter"] else a     # B of the plate the model stands for
+    out = []
+    for k, kpa in enumerate(p["ladder_kPa"]):
+        out.append(f"""[[stages]]
+name = "{ladder_name(kpa)}"    # load {k + 1} of {len(p["ladder_kPa"])}: the footing held at {kpa:g} kPa until the bed is at rest
+max_time = {p["hold_time"]:g}
+stop_speed = {p["hold_speed"]:g}
+min_steps = {p["hold_min_steps"]}
+stop_wall_travel = {{ wall = "footing", distance = {p["plunge"] * width:.6g} }}
+end_run_on = ["stop_wall_travel"]
+[stages.walls.footing.servo]
+stress_kPa = {kpa:g}
+max_velocity = {p["velocity"]:g}
+area = {a * a:.9g}
+push_direction = [0.0, 0.0, -1.0]
+""")
+    return "\n".join(out)
+
+
+def ladder_name(kpa):
+    return f"load_{kpa:g}kPa".replace(".", "p")
+
+
+def loading(p, a):
+    """The load stage(s): driven at a rate, held at one load, or a ladder of held loads."""
+    if "ladder_kPa" in p:
+        return ladder_stages(p, a)
+    return hold_stage(p, a) if "hold_kPa" in p else load_stage(p, a)
+
+
+def loading_words(p):
+    if "ladder_kPa" in p:
+        return f"held at {len(p['ladder_kPa'])} loads of {p['ladder_kPa'][0]:g}-{p['ladder_kPa'][-1]:g} kPa in turn"
+    if "hold_kPa" in p:
+        return f"held at {p['hold_kPa']:g} kPa for {p['hold_time']:g} s"
+    return f"at {p['velocity']:g} m/s to 6 MPa"
+
+
 def make_config(p):
     """p: dict of the case parameters (see CASES)."""
     Lx, Ly, H, r = p["Lx"], p["Ly"], p["H"], p["radius"]
@@ -93,7 +137,7 @@ def make_config(p):
     lines = [f"""# Footing on geogrid-reinforced crushed limestone (Gao & Meguid 2018, section 4, Fig 13):
 # {"quarter model" if quarter else "full box"} {Lx:g} x {Ly:g} m, fill {H:g} m in {n} layers of
 # {per_layer} {2e3 * r:.2f} mm spheres{" replaced by clumps" if clumps else ""}, N = {grids} geogrid
-# layer(s), footing {1e3 * a:.0f} x {1e3 * a:.0f} mm {f"held at {p['hold_kPa']:g} kPa for {p['hold_time']:g} s" if "hold_kPa" in p else f"at {p['velocity']:g} m/s to 6 MPa"}.
+# layer(s), footing {1e3 * a:.0f} x {1e3 * a:.0f} mm {loading_words(p)}.
 # Written by make_case.py (which explains the stages); cases/footing/REPORT.md.
 [case]
 name = "{p["name"]}"
@@ -295,7 +339,7 @@ active = true
 place_above = 0.001
 velocity = [0.0, 0.0, {-p["velocity"]:g}]
 
-""" + (load_stage(p, a) if "hold_kPa" not in p else hold_stage(p, a)))
+""" + loading(p, a))
     # Selections: the soil near the footing (Fig 15), each geogrid sheet (Figs 16-17).
     near = p.get("near", 4 * a)
     if quarter:
@@ -314,7 +358,7 @@ region = {{ lo = {fmt([box[0][0], box[0][1], -1])}, hi = {fmt([box[1][0], box[1]
 kind = "footing"
 footing = "footing"
 area = {a * a:.9g}
-load_stage = "load"
+load_stage = "{ladder_name(p["ladder_kPa"][0]) if "ladder_kPa" in p else "load"}"
 soil = "near_footing"
 geogrid_layers = [{", ".join(f'"sheet_{k}"' for k in range(1, grids + 1))}]
 
@@ -333,6 +377,11 @@ COMMON = dict(porosity=0.40, u1=0.10, power=1.0, friction=0.32, grid_mass_scale=
               compact_speed=0.01, settle_time=0.3, stop_ratio=1e-4, settle_speed=5e-4, surface_kPa=20.0, skin=0.002,
               max_settlement=0.1, series_interval=200)
 
+# Maintained loads: 10 kPa apart to 300 kPa; a load is held until the rms speed of the bed is
+# below hold_speed (0.1 mm/s), after at least hold_min_steps, or for hold_time at most.
+LADDER = dict(ladder_kPa=[10.0 * k for k in range(1, 31)], hold_speed=1e-4, hold_time=0.5,
+              hold_min_steps=2000, plunge=0.1)
+
 CASES = [
     # The README's default job: a small quarter box of coarse clumps, N = 1 (minutes on 2 cores).
     dict(COMMON, name="footing_default", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
@@ -347,12 +396,27 @@ CASES = [
     dict(COMMON, name="footing_default_n0_hold", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
          radius=0.015, footing=0.076, grids=0, particles="clumps", velocity=0.1,
          compact_time=0.5, max_settlement=0.06, hold_kPa=150.0, hold_time=0.6),
+    # The same beds loaded as the experiment was (maintained loads, not a rate): held at loads
+    # 10 kPa apart until the bed is at rest, up to the first load it cannot hold.
+    dict(COMMON, name="footing_default_ml", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
+         radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
+         compact_time=0.5, **LADDER),
+    dict(COMMON, name="footing_default_n0_ml", quarter=True, Lx=0.25, Ly=0.25, H=0.2, layer=0.05,
+         radius=0.015, footing=0.076, grids=0, particles="clumps", velocity=0.1,
+         compact_time=0.5, **LADDER),
     # CI regression: thinner still.
     dict(COMMON, name="footing_mini", quarter=True, Lx=0.2, Ly=0.2, H=0.15, layer=0.05,
          radius=0.015, footing=0.076, grids=1, particles="clumps", velocity=0.1,
          settle_time=0.1, max_settlement=0.025, relax_time=0.03, compact_time=0.05,
          press_velocity=2.0),
 ]
+# CI check of the maintained-load test's mechanics: a tiny bed of clumps on the floor, which holds
+# far more, so a "plunge" here is 1.5 mm in one hold (tests/regression/check_ladder.py).
+CASES.append(dict(COMMON, name="footing_ladder_check", quarter=True, Lx=0.15, Ly=0.15, H=0.1,
+                  layer=0.05, radius=0.015, footing=0.076, grids=0, particles="clumps",
+                  velocity=0.1, settle_time=0.3, compact_time=0.3, press_velocity=2.0,
+                  **dict(LADDER, ladder_kPa=[10.0 * k for k in range(1, 11)], hold_time=0.3,
+                         plunge=0.01)))
 # Quarter models at the paper's particle size (22.65 mm), N = 0..3, spheres and clumps.
 for _grids in range(4):
     for _particles in ("clumps", "spheres"):

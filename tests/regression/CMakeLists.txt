@@ -48,6 +48,16 @@ set_tests_properties(regression_footing_mini PROPERTIES
   TIMEOUT 900
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
+# The maintained-load footing test (cases/footing/ladder_check.toml, ~20 s a run): loads held
+# until the bed rests, the run ended by the plunge; a restart of the finished run runs nothing
+# more, and a 2-rank run stopped in the middle of the plunge and restarted ends the same.
+add_test(NAME regression_footing_ladder_np1_np2
+         COMMAND bash -c "set -e; rm -rf ladder ladder_restart ladder_np2; D=$<TARGET_FILE:dem>; C=${PROJECT_SOURCE_DIR}/cases/footing/ladder_check.toml; $D run $C --out ladder --quiet; cp -r ladder ladder_restart; $D run $C --out ladder_restart --restart latest --quiet; S=$(/usr/bin/python3 -c \"import json; s = json.load(open('ladder/summary.json')); print(s['steps'] - s['stages'][-1]['steps'] // 2)\"); mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --quiet --stop-at-step $S; mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --restart latest --quiet; /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ladder.py ladder ladder_restart ladder_np2")
+set_tests_properties(regression_footing_ladder_np1_np2 PROPERTIES
+  LABELS regression
+  TIMEOUT 600
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
 # The calibration driver's search (cases/calibration/calibrate.py) against a stand-in model with
 # known answers: targets met within tolerance, exit 3 when unreachable, 2 on bad arguments.
 add_test(NAME regression_calibrate_search

@@ -89,6 +89,9 @@ stop_stress_zero_area     | 2 | check @C@/../../../cases/footing/mini.toml --set
 place_above_negative      | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.footing.place_above=-0.001 | key 'stages[9].walls.footing.place_above' = -0.001 ;; must be >= 0 (m)
 place_above_plane         | 2 | check @C@/../../../cases/footing/mini.toml --set stages.approach.walls.top.place_above=0.001 | key 'stages[9].walls.top.place_above' ;; applies to a mesh wall
 stop_speed_zero           | 2 | check @C@/../../../cases/footing/mini.toml --set stages.compact.stop_speed=0 | key 'stages[7].stop_speed' = 0 ;; must be > 0 (m/s
+end_run_on_unknown        | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.end_run_on=["plunge"] | key 'stages[7].end_run_on' ;; 'plunge' is not an end reason ;; stop_wall_travel max_steps max_time
+stop_wall_travel_zero     | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.distance=0 | key 'stages[7].stop_wall_travel.distance' = 0 ;; must be > 0 (m)
+stop_wall_travel_no_wall  | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.wall="nope" | key 'stages[7].stop_wall_travel.wall' = 'nope' ;; names no [[walls]] entry
 mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
 replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
 footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry

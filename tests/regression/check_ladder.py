@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Checks a maintained-load footing run (cases/footing/ladder_check.toml; make_case.py
+ladder_stages): each load held by the servo until the bed is at rest, the run ended by the first
+load the footing plunged under (end_run_on), the report's held points and capacity bracket, and
+a restart from the checkpoint written as the run ended, which must run nothing more.
+
+usage: check_ladder.py RUN_DIR [RESTARTED_RUN_DIR [OTHER_RANKS_RUN_DIR]]
+"""
+import json
+import os
+import sys
+import tomllib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, "..", "..", "cases", "footing", "ladder_check.toml")
+
+
+def main():
+    run = sys.argv[1]
+    s = json.load(open(os.path.join(run, "summary.json")))
+    cfg = tomllib.load(open(CONFIG, "rb"))
+    stages = {st["name"]: st for st in cfg["stages"]}
+    ladder = [st["name"] for st in cfg["stages"] if "servo" in st.get("walls", {}).get("footing", {})]
+    r = s["report"]
+    state, target = r["held_state"], r["held_target_MPa"]
+    ran = [st["name"] for st in s["stages"]]
+    held = [n for n in ladder if n in ran]
+    check(len(state) == len(held) == len(target) >= 2, f"one held point per load run ({len(held)})")
+    check(state[-1] == "plunged" and "plunged" not in state[:-1],
+          f"the run ends at the first plunge: {state}")
+    check(s["stages"][-1]["end_reason"] == "stop_wall_travel", "the last stage ended on its travel")
+    check(s["stages_not_run"] == ladder[len(held):] and len(s["stages_not_run"]) > 0,
+          f"the loads after the plunge are not run: {s['stages_not_run']}")
+    check(r["capacity_bracket_MPa"] == [target[-2], target[-1]],
+          f"capacity bracket {r['capacity_bracket_MPa']} = the last held and the plunge load")
+    for k, name in enumerate(held):
+        st, res = stages[name], s["stages"][ran.index(name)]
+        want = st["walls"]["footing"]["servo"]["stress_kPa"] / 1e3
+        check(abs(target[k] - want) < 1e-12, f"{name}: target {target[k]} MPa from the config")
+        if state[k] == "settled":
+            check(res["end_reason"] == "stop_speed" and res["final"]["rms_speed"] <= st["stop_speed"],
+                  f"{name}: settled, rms {res['final']['rms_speed']:.3g} <= {st['stop_speed']}")
+            check(abs(r["held_pressure_MPa"][k] - want) <= 0.02 * want,
+                  f"{name}: the servo holds {r['held_pressure_MPa'][k]:.5f} MPa within 2%")
+    travel = r["held_settlement_mm"][-1] - r["held_settlement_mm"][-2]
+    limit = 1e3 * stages[held[-1]]["stop_wall_travel"]["distance"]
+    check(limit <= travel < limit + 0.5, f"the plunge's travel {travel:.3f} mm >= {limit:.3f} mm")
+    check(all(b >= a - 0.05 for a, b in zip(r["held_settlement_mm"], r["held_settlement_mm"][1:])),
+          f"settlement grows with the load: {r['held_settlement_mm']}")
+    for other in sys.argv[2:]:
+        o = json.load(open(os.path.join(other, "summary.json")))
+        check(o["state_hash"] == s["state_hash"] and o["report"]["held_state"] == state and
+              o["stages_not_run"] == s["stages_not_run"],
+              f"{other}: the same run (state_hash {o['state_hash']}, {o['ranks']} rank(s), "
+              f"{o['jobs']} job(s))")
+    finish("maintained-load")
+
+
+if __name__ == "__main__":
+    main()
