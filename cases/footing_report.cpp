@@ -77,6 +77,12 @@ void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std
     held = target[k];
   }
   j["capacity_bracket_MPa"] = {held, plunged};
+  // The largest load the bed came to rest under (null: none): with the next load, the bracket
+  // of the rate-free capacity.
+  json settled = nullptr;
+  for (std::size_t k = 0; k < target.size(); ++k)
+    if (state[k] == "settled") settled = target[k];
+  j["max_settled_MPa"] = settled;
 }
 
 }  // namespace

@@ -437,6 +437,13 @@ for _factor, _sets in ((1.5, [(1, "clumps")]),
                           radius=0.011325 * _factor, footing=0.076, grids=_grids,
                           particles=_particles, velocity=0.05, near=0.3))
 
+# The d45 quarter beds (N = 0 and 1, clumps) loaded as the experiment was: held loads 20 kPa
+# apart to 600 kPa.
+for _grids in (0, 1):
+    CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_d45"),
+                      name=f"footing_quarter_n{_grids}_clumps_d45_ml",
+                      **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)])))
+
 if __name__ == "__main__":
     for case in CASES:
         make_config(case)

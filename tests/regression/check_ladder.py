@@ -34,6 +34,8 @@ def main():
     check(s["stages"][-1]["end_reason"] == "stop_wall_travel", "the last stage ended on its travel")
     check(s["stages_not_run"] == ladder[len(held):] and len(s["stages_not_run"]) > 0,
           f"the loads after the plunge are not run: {s['stages_not_run']}")
+    settled = [t for t, st in zip(target, state) if st == "settled"]
+    check(r["max_settled_MPa"] == max(settled), f"max_settled_MPa {r['max_settled_MPa']} = {max(settled)}")
     check(r["capacity_bracket_MPa"] == [target[-2], target[-1]],
           f"capacity bracket {r['capacity_bracket_MPa']} = the last held and the plunge load")
     for k, name in enumerate(held):
