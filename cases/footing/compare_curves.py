@@ -11,9 +11,10 @@ coarse beds, whose pointwise pressures differ far more than their trend. Exit co
 the verdict (the largest |B/A - 1| against 5%) is printed for the report.
 
 Maintained-load runs (both with held loads, make_case.py ladder_kPa) are compared load by load
-instead: the settlement at each load both ran, B/A - 1 where A has settled at least 1 mm (below,
-a fraction of a particle's size, the difference is printed but not judged), the load states,
-the largest load at rest and the plunge load.
+instead: the settlement at each load both ran and the load states, B/A - 1 judged on the loads
+at rest in both runs with A >= 1 mm (below that, a fraction of a particle's size, and under a
+load that creeps, whose settlement grows with the hold by definition, it is printed but not
+judged), the largest load at rest and the plunge load.
 """
 import argparse
 import json
@@ -37,14 +38,15 @@ def compare_held(fa, fb):
         j = rb["held_target_MPa"].index(t)
         a, b = ra["held_settlement_mm"][k], rb["held_settlement_mm"][j]
         d = b / a - 1.0 if a > 0 else float("nan")
-        judged = a >= 1.0
+        judged = a >= 1.0 and ra["held_state"][k] == rb["held_state"][j] == "settled"
         if judged:
             worst = max(worst, abs(d))
         print(f"{1e3 * t:10.0f} {a:8.2f} {b:8.2f} {100 * d:7.1f}%{'' if judged else ' (not judged)'}"
               f"  {ra['held_state'][k]} / {rb['held_state'][j]}")
     for key in ("max_settled_MPa", "capacity_bracket_MPa"):
         print(f"{key}: A {ra.get(key)}  B {rb.get(key)}")
-    print(f"largest difference {100 * worst:.1f}% ({'within' if worst < 0.05 else 'NOT within'} 5%)")
+    print(f"largest difference on the loads at rest {100 * worst:.1f}% "
+          f"({'within' if worst < 0.05 else 'NOT within'} 5%)")
 
 
 def main():
