@@ -94,6 +94,9 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
     p.stage_steps = current->steps;
     p.stage_time = current->time;
     p.stage_wall_seconds = current->wall_seconds;
+    if (current->rest_window >= 0)
+      p.stage_rest_mark = {static_cast<double>(current->rest_window), current->rest_mark.x(),
+                           current->rest_mark.y(), current->rest_mark.z()};
     if (current->travel_start.allFinite())
       p.stage_travel_start.assign(current->travel_start.data(), current->travel_start.data() + 3);
   }

@@ -38,7 +38,7 @@ core::Quat quat_of(const double* p) { return core::Quat(p[4], p[5], p[6], p[7]);
 // A maintained-load test (ASTM D1194; the paper's "small load increments"): every stage from the
 // load stage on that holds the footing by a servo is one load, and its end point (the stage's
 // last row) a point of the rate-free curve. The load is "settled" if the bed came to rest under
-// it (the stage ended on stop_speed or stop_ratio), "plunged" if the footing ran through its
+// it (the stage ended on stop_speed, stop_ratio or stop_wall_rest), "plunged" if the footing ran through its
 // stop_wall_travel, else "creeping" (the stage reached its time or step bound still moving).
 void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std::vector<std::vector<double>>& rows,
                     const std::vector<std::string>& end_reasons, int w, double z0, json& j) {
@@ -56,7 +56,7 @@ void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std
     pressure.push_back((*last)[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
     settlement.push_back((z0 - wall_origin(L, *last, w).z()) * 1e3);
     const std::string& why = end_reasons[k];
-    state.push_back(why == "stop_speed" || why == "stop_ratio" ? "settled"
+    state.push_back(why == "stop_speed" || why == "stop_ratio" || why == "stop_wall_rest" ? "settled"
                     : why == "stop_wall_travel"                ? "plunged"
                                                                : "creeping");
   }

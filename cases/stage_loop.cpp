@@ -237,6 +237,8 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     result.steps = resume->steps;
     result.time = resume->time;
     result.travel_start = resume->travel_start;
+    result.rest_window = resume->rest_window;
+    result.rest_mark = resume->rest_mark;
   }
   if (stage.stop_travel_wall >= 0 && !result.travel_start.allFinite())
     result.travel_start = s.walls[stage.stop_travel_wall].origin;  // (a restart from an older file: here)
@@ -279,6 +281,21 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       if (s.walls[stage.stop_wall].normal_force / stage.stop_area >= stage.stop_stress) {
         result.end_reason = "stop_wall_stress";
         break;
+      }
+    }
+    if (stage.rest_wall >= 0) {
+      // At the first step of each window, compare with the mark of the window before.
+      const auto window = static_cast<std::int64_t>(std::floor(result.time / stage.rest_time));
+      if (window > result.rest_window) {
+        const core::Vec3& x = s.walls[stage.rest_wall].origin;
+        const bool rested = result.rest_window >= 0 && result.steps >= stage.min_steps &&
+                            (x - result.rest_mark).norm() < stage.rest_distance;
+        result.rest_window = window;
+        result.rest_mark = x;
+        if (rested) {
+          result.end_reason = "stop_wall_rest";
+          break;
+        }
       }
     }
     if (stage.stop_travel_wall >= 0 && result.steps % stage.check_interval == 0 &&

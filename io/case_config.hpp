@@ -189,6 +189,11 @@ struct StageConfig {
   // as the stage began: a footing plunging under a held load. stop_travel_wall < 0: not used.
   int stop_travel_wall = -1;
   double stop_travel = 0.0;
+  // Ends the stage when this wall's reference point moved less than rest_distance (m) over a
+  // window of rest_time (s) of stage time (windows [k T, (k + 1) T)): a footing come to rest
+  // under a held load, the plate load test's settlement rate. rest_wall < 0: not used.
+  int rest_wall = -1;
+  double rest_distance = 0.0, rest_time = 0.0;
   std::map<std::string, SelectionAction> selection_actions;
   bool timed = false;  // a benchmark segment: its steps and seconds go to summary.json
   ClumpReplacement replace;  // at the start of the stage, every sphere becomes a clump

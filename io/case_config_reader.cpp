@@ -635,11 +635,11 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     s.quench = t.boolean("quench", false);
     if (t.has("end_run_on")) {
       s.end_run_on = t.strings("end_run_on");
-      static const char* reasons[] = {"stop_ratio", "stop_speed", "stop_wall_stress", "stop_wall_travel",
-                                      "max_steps", "max_time"};
+      static const char* reasons[] = {"stop_ratio", "stop_speed", "stop_wall_stress", "stop_wall_rest",
+                                      "stop_wall_travel", "max_steps", "max_time"};
       for (const std::string& r : s.end_run_on)
         t.require(std::find(std::begin(reasons), std::end(reasons), r) != std::end(reasons), "end_run_on",
-                  str("'", r, "' is not an end reason (stop_ratio stop_speed stop_wall_stress stop_wall_travel max_steps max_time)"));
+                  str("'", r, "' is not an end reason (stop_ratio stop_speed stop_wall_stress stop_wall_rest stop_wall_travel max_steps max_time)"));
     }
     if (t.has("replace_spheres")) s.replace = read_replacement(t, "replace_spheres", c);
     if (auto mats = t.table("materials")) {
@@ -711,6 +711,15 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       stop->require(s.stop_stress > 0.0, "stress_kPa", "must be > 0 (compression on the wall)");
       s.stop_area = stop->number("area");
       stop->require(s.stop_area > 0.0, "area", "must be > 0 (m^2): the loaded area");
+      stop->finish();
+    }
+    if (auto stop = t.table("stop_wall_rest")) {
+      s.rest_wall = wall_index(c, stop->string("wall"));
+      stop->require(s.rest_wall >= 0, "wall", "names no [[walls]] entry");
+      s.rest_distance = stop->number("distance");
+      stop->require(s.rest_distance > 0.0, "distance", "must be > 0 (m): the most the wall may move in a window at rest");
+      s.rest_time = stop->number("time");
+      stop->require(s.rest_time > 0.0, "time", "must be > 0 (s): the window");
       stop->finish();
     }
     if (auto stop = t.table("stop_wall_travel")) {

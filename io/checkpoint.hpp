@@ -43,7 +43,8 @@
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
 //                completed_rms_speed (S; optional: older files lack it, read as NaN),
 //                stage_travel_start (1×3, optional: the running stage's stop_wall_travel
-//                wall as the stage began),
+//                wall as the stage began), stage_rest_mark (1×4, optional: its stop_wall_rest
+//                window index and the wall's reference point then),
 //                selection_first (nsel+1, int64), selection_gid (int64),
 //                report_rows (R×report_columns; attrs report_columns, report_events (JSON)),
 //                report_reference (M×8, optional: footing report), snapshot_step (int64), snapshot_time
@@ -82,6 +83,7 @@ struct CaseProgress {
   double stage_time = 0.0;       // simulated seconds done in it (the stage loop's running sum)
   double stage_wall_seconds = 0.0;
   std::vector<double> stage_travel_start;  // 3 values: its stop_wall_travel wall as it began; or empty
+  std::vector<double> stage_rest_mark;     // 4 values: stop_wall_rest window index and mark; or empty
   std::vector<CompletedStage> completed;
   std::vector<std::string> selection_names;
   std::vector<std::vector<std::int64_t>> selection_gids;  // sorted

@@ -569,6 +569,8 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   write_replicated(comm, rank, g.get(), xfer, "completed_wall_seconds", Type::kFloat64, 1, wall);
   write_replicated(comm, rank, g.get(), xfer, "completed_measures", Type::kFloat64, 12, measures);
   write_replicated(comm, rank, g.get(), xfer, "completed_rms_speed", Type::kFloat64, 1, rms_speed);
+  if (!p.stage_rest_mark.empty())
+    write_replicated(comm, rank, g.get(), xfer, "stage_rest_mark", Type::kFloat64, 4, p.stage_rest_mark);
   if (!p.stage_travel_start.empty())
     write_replicated(comm, rank, g.get(), xfer, "stage_travel_start", Type::kFloat64, 3, p.stage_travel_start);
 

@@ -49,10 +49,11 @@ set_tests_properties(regression_footing_mini PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 # The maintained-load footing test (cases/footing/ladder_check.toml, ~20 s a run): loads held
-# until the bed rests, the run ended by the plunge; a restart of the finished run runs nothing
-# more, and a 2-rank run stopped in the middle of the plunge and restarted ends the same.
+# until the footing rests, the run ended by the plunge; a restart of the finished run runs nothing
+# more, and a 2-rank run stopped in the middle of the first load and of the plunge, and restarted
+# each time, ends the same.
 add_test(NAME regression_footing_ladder_np1_np2
-         COMMAND bash -c "set -e; rm -rf ladder ladder_restart ladder_np2; D=$<TARGET_FILE:dem>; C=${PROJECT_SOURCE_DIR}/cases/footing/ladder_check.toml; $D run $C --out ladder --quiet; cp -r ladder ladder_restart; $D run $C --out ladder_restart --restart latest --quiet; S=$(/usr/bin/python3 -c \"import json; s = json.load(open('ladder/summary.json')); print(s['steps'] - s['stages'][-1]['steps'] // 2)\"); mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --quiet --stop-at-step $S; mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --restart latest --quiet; /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ladder.py ladder ladder_restart ladder_np2; /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_ladder.py ladder/plot_ladder.png ladder; ls ladder/plot_ladder.png")
+         COMMAND bash -c "set -e; rm -rf ladder ladder_restart ladder_np2; D=$<TARGET_FILE:dem>; C=${PROJECT_SOURCE_DIR}/cases/footing/ladder_check.toml; $D run $C --out ladder --quiet; cp -r ladder ladder_restart; $D run $C --out ladder_restart --restart latest --quiet; read S1 S2 <<< $(/usr/bin/python3 -c \"import json; s = json.load(open('ladder/summary.json')); st = s['stages']; k = [x['name'] for x in st].index('load_10kPa'); print(sum(x['steps'] for x in st[:k]) + st[k]['steps'] // 2, s['steps'] - st[-1]['steps'] // 2)\"); mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --quiet --stop-at-step $S1; mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --restart latest --quiet --stop-at-step $S2; mpirun -np 2 --oversubscribe $D run $C --out ladder_np2 --restart latest --quiet; /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ladder.py ladder ladder_restart ladder_np2; /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_ladder.py ladder/plot_ladder.png ladder; ls ladder/plot_ladder.png")
 set_tests_properties(regression_footing_ladder_np1_np2 PROPERTIES
   LABELS regression
   TIMEOUT 600

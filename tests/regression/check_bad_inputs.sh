@@ -92,6 +92,7 @@ stop_speed_zero           | 2 | check @C@/../../../cases/footing/mini.toml --set
 end_run_on_unknown        | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.end_run_on=["plunge"] | key 'stages[7].end_run_on' ;; 'plunge' is not an end reason ;; stop_wall_travel max_steps max_time
 stop_wall_travel_zero     | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.distance=0 | key 'stages[7].stop_wall_travel.distance' = 0 ;; must be > 0 (m)
 stop_wall_travel_no_wall  | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.wall="nope" | key 'stages[7].stop_wall_travel.wall' = 'nope' ;; names no [[walls]] entry
+stop_wall_rest_zero_time  | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_rest.time=0 | key 'stages[7].stop_wall_rest.time' = 0 ;; must be > 0 (s): the window
 mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
 replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
 footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Checks a maintained-load footing run (cases/footing/ladder_check.toml; make_case.py
-ladder_stages): each load held by the servo until the bed is at rest, the run ended by the first
+ladder_stages): each load held by the servo until the footing is at rest, the run ended by the first
 load the footing plunged under (end_run_on), the report's held points and capacity bracket, and
 a restart from the checkpoint written as the run ended, which must run nothing more.
 
@@ -43,8 +43,11 @@ def main():
         want = st["walls"]["footing"]["servo"]["stress_kPa"] / 1e3
         check(abs(target[k] - want) < 1e-12, f"{name}: target {target[k]} MPa from the config")
         if state[k] == "settled":
-            check(res["end_reason"] == "stop_speed" and res["final"]["rms_speed"] <= st["stop_speed"],
-                  f"{name}: settled, rms {res['final']['rms_speed']:.3g} <= {st['stop_speed']}")
+            rest = "stop_wall_rest" if "stop_wall_rest" in st else "stop_speed"
+            check(res["end_reason"] == rest, f"{name}: settled, ended on {res['end_reason']} ({rest})")
+            if rest == "stop_speed":
+                check(res["final"]["rms_speed"] <= st["stop_speed"],
+                      f"{name}: rms {res['final']['rms_speed']:.3g} <= {st['stop_speed']}")
             check(abs(r["held_pressure_MPa"][k] - want) <= 0.02 * want,
                   f"{name}: the servo holds {r['held_pressure_MPa'][k]:.5f} MPa within 2%")
     travel = r["held_settlement_mm"][-1] - r["held_settlement_mm"][-2]
