@@ -109,6 +109,7 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
   p.report_rows = run.report_rows;
   p.report_events = nlohmann::json(run.fabric_events).dump();
   p.report_reference = run.report_reference;
+  for (const auto& [k, x] : run.travel_from) p.travel_from.insert(p.travel_from.end(), {static_cast<double>(k), x.x(), x.y(), x.z()});
   if (run.snapshots) p.snapshots = run.snapshots->entries();
   p.wall_seconds = wall_seconds;
   p.jobs = run.jobs;

@@ -272,10 +272,13 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
                  p.built.selections, {}, {}, &checkpoints, {}, 0.0, 1, &p.built.pending,
-                 &p.built.group_gids, {}};
+                 &p.built.group_gids, {}, {}};
   if (p.restarted) {
     run.report_rows = p.progress.report_rows;
     run.report_reference = p.progress.report_reference;
+    for (std::size_t i = 0; i + 3 < p.progress.travel_from.size(); i += 4)
+      run.travel_from[static_cast<std::int64_t>(p.progress.travel_from[i])] =
+          core::Vec3(p.progress.travel_from[i + 1], p.progress.travel_from[i + 2], p.progress.travel_from[i + 3]);
     for (const nlohmann::json& ev : nlohmann::json::parse(p.progress.report_events))
       run.fabric_events.push_back(ev);
     for (const io::CompletedStage& c : p.progress.completed)

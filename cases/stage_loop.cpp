@@ -96,6 +96,14 @@ void begin_stage(RunContext& run, std::size_t index) {
                                       clump_match(stage.replace), stage.replace.seed, 0,
                                       in_groups(run, stage.replace.of));
   s.force_rebuild = true;  // stiffness may have changed: renew lists and the time step estimate
+  // Where the travel of this and later stages' stop_wall_travel counts from (placed walls are
+  // where they start).
+  for (std::size_t k = index; k < run.config.stages.size(); ++k) {
+    const io::StageConfig& later = run.config.stages[k];
+    const std::size_t from = later.stop_travel_since >= 0 ? static_cast<std::size_t>(later.stop_travel_since) : k;
+    if (later.stop_travel_wall >= 0 && from == index)
+      run.travel_from[static_cast<std::int64_t>(k)] = s.walls[later.stop_travel_wall].origin;
+  }
 }
 
 // Walls whose stage velocity rises smoothly: v(t) = v 1/2 (1 - cos(pi t / T)) for t < T (t: time
@@ -240,8 +248,11 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     result.rest_window = resume->rest_window;
     result.rest_mark = resume->rest_mark;
   }
-  if (stage.stop_travel_wall >= 0 && !result.travel_start.allFinite())
-    result.travel_start = s.walls[stage.stop_travel_wall].origin;  // (a restart from an older file: here)
+  if (stage.stop_travel_wall >= 0 && !result.travel_start.allFinite()) {
+    const auto from = run.travel_from.find(static_cast<std::int64_t>(index));
+    // (Not found: a restart from a file older than the key; the travel counts from here.)
+    result.travel_start = from != run.travel_from.end() ? from->second : s.walls[stage.stop_travel_wall].origin;
+  }
   const double wall_before = resume ? resume->wall_seconds : 0.0;
   const auto start = Clock::now();
   auto last_print = start;

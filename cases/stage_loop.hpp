@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <limits>
+#include <map>
 #include <string>
 
 #include "cases/case_builder.hpp"
@@ -60,6 +61,8 @@ struct RunContext {
   const std::vector<std::pair<core::Gid, core::Gid>>* group_gids = nullptr;
   // The footing report's per-body poses as its load stage began (cases/footing_report.hpp).
   std::vector<double> report_reference;
+  // stop_wall_travel: per stage index, where its wall was as the stage it counts from began.
+  std::map<std::int64_t, core::Vec3> travel_from;
 };
 
 // Runs stage number `index` of the config. resume: the stage's progress when a restarted run

@@ -189,6 +189,7 @@ struct StageConfig {
   // as the stage began: a footing plunging under a held load. stop_travel_wall < 0: not used.
   int stop_travel_wall = -1;
   double stop_travel = 0.0;
+  int stop_travel_since = -1;  // the stage as which began the travel counts (-1: this one)
   // Ends the stage when this wall's reference point moved less than rest_distance (m) over a
   // window of rest_time (s) of stage time (windows [k T, (k + 1) T)): a footing come to rest
   // under a held load, the plate load test's settlement rate. rest_wall < 0: not used.

@@ -727,6 +727,13 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       stop->require(s.stop_travel_wall >= 0, "wall", "names no [[walls]] entry");
       s.stop_travel = stop->number("distance");
       stop->require(s.stop_travel > 0.0, "distance", "must be > 0 (m): the wall's travel since the stage began");
+      if (stop->has("since")) {
+        const std::string since = stop->string("since");
+        for (std::size_t k = 0; k < c.stages.size(); ++k)
+          if (c.stages[k].name == since) s.stop_travel_since = static_cast<int>(k);
+        if (since == s.name) s.stop_travel_since = static_cast<int>(c.stages.size());
+        stop->require(s.stop_travel_since >= 0, "since", "names no earlier [[stages]] entry (or this one)");
+      }
       stop->finish();
     }
     t.finish();

@@ -92,6 +92,9 @@ struct CaseProgress {
   // The footing report's per-body reference (gid, x, y, z, qw, qx, qy, qz per body, gid order)
   // taken as its load stage began; empty before or without one.
   std::vector<double> report_reference;
+  // stop_wall_travel references: stage index, x, y, z per stage whose travel counts from an
+  // earlier stage's start (4 values each).
+  std::vector<double> travel_from;
   std::vector<SnapshotEntry> snapshots;
   double wall_seconds = 0.0;  // wall time of the run so far, over all its jobs
   std::int64_t jobs = 1;      // runs that made it: 1 + restarts

@@ -342,6 +342,7 @@ CaseProgress read_progress(const CheckpointFile& f) {
   for (std::size_t k = 0; cols > 0 && k < values.size(); k += cols)
     p.report_rows.emplace_back(values.begin() + k, values.begin() + k + cols);
   if (f.has("case/report_reference")) p.report_reference = f.doubles("case/report_reference", 8, -1);
+  if (f.has("case/travel_from")) p.travel_from = f.doubles("case/travel_from", 4, -1);
   const auto files = f.lines_attribute("/case", "snapshot_files");
   const auto n_snap = static_cast<std::int64_t>(files.size());
   const auto snap_step = f.int64s("case/snapshot_step", 1, n_snap);

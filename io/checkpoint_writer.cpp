@@ -596,6 +596,7 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
                    std::max<std::int64_t>(cols, 1), rows);
   write_replicated(comm, rank, g.get(), xfer, "report_reference", Type::kFloat64, 8,
                    p.report_reference);
+  write_replicated(comm, rank, g.get(), xfer, "travel_from", Type::kFloat64, 4, p.travel_from);
 
   std::vector<std::string> files;
   std::vector<std::int64_t> snap_step;

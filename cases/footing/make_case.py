@@ -81,9 +81,11 @@ def ladder_stages(p, a):
     held by a servo at each load in turn until it comes to rest or hold_time passes (the load is
     then held creeping). At rest: the footing moved less than hold_rest = (D, T), D in a window
     of T seconds, as a plate load test judges it; without hold_rest, the bed's rms speed below
-    hold_speed (a large bed dilutes that measure of the zone under the footing); the first load under which the footing
-    plunges (sinks plunge B, B its width, within the hold: a tenth) ends the run. [report] gives each
-    load's end point and the bracket of the capacity."""
+    hold_speed (a large bed dilutes that measure of the zone under the footing). The run ends
+    at the first load under which the footing passes its travel limit, plunge B (B its width):
+    within that load's hold, or, with limit_total, since the first load (the s/B failure
+    criterion of plate load tests, 10%), which also bounds a bed that creeps without plunging.
+    [report] gives each load's end point and the bracket of the capacity."""
     width = 2 * a if p["quarter"] else a     # B of the plate the model stands for
     out = []
     if "hold_rest" in p:
@@ -91,13 +93,15 @@ def ladder_stages(p, a):
         what = "footing"
     else:
         rest, what = f"stop_speed = {p['hold_speed']:g}", "bed"
+    first = ladder_name(p["ladder_kPa"][0])
+    since = f', since = "{first}"' if p.get("limit_total") else ""
     for k, kpa in enumerate(p["ladder_kPa"]):
         out.append(f"""[[stages]]
 name = "{ladder_name(kpa)}"    # load {k + 1} of {len(p["ladder_kPa"])}: the footing held at {kpa:g} kPa until the {what} is at rest
 max_time = {p["hold_time"]:g}
 {rest}
 min_steps = {p["hold_min_steps"]}
-stop_wall_travel = {{ wall = "footing", distance = {p["plunge"] * width:.6g} }}
+stop_wall_travel = {{ wall = "footing", distance = {p["plunge"] * width:.6g}{since} }}
 end_run_on = ["stop_wall_travel"]
 [stages.walls.footing.servo]
 stress_kPa = {kpa:g}
@@ -418,13 +422,13 @@ CASES = [
          press_velocity=2.0),
 ]
 # CI check of the maintained-load test's mechanics: a tiny bed of clumps on the floor, which holds
-# far more, so a "plunge" here is 1.5 mm in one hold; the footing's rest ends a load
-# (tests/regression/check_ladder.py).
+# far more, so its limit is 1.5 mm of settlement since the first load; the footing's rest ends a
+# load (tests/regression/check_ladder.py).
 CASES.append(dict(COMMON, name="footing_ladder_check", quarter=True, Lx=0.15, Ly=0.15, H=0.1,
                   layer=0.05, radius=0.015, footing=0.076, grids=0, particles="clumps",
                   velocity=0.1, settle_time=0.3, compact_time=0.3, press_velocity=2.0,
                   **dict(LADDER, ladder_kPa=[10.0 * k for k in range(1, 11)], hold_time=0.3,
-                         plunge=0.01, hold_rest=(1e-5, 0.02))))
+                         plunge=0.01, hold_rest=(1e-5, 0.02), limit_total=True)))
 # Quarter models at the paper's particle size (22.65 mm), N = 0..3, spheres and clumps.
 for _grids in range(4):
     for _particles in ("clumps", "spheres"):
@@ -446,11 +450,13 @@ for _factor, _sets in ((1.5, [(1, "clumps")]),
                           particles=_particles, velocity=0.05, near=0.3))
 
 # The d45 quarter beds (N = 0 and 1, clumps) loaded as the experiment was: held loads 20 kPa
-# apart to 600 kPa, each until the footing rests (less than 10 um in 0.1 s: 0.1 mm/s).
+# apart to 600 kPa, each until the footing rests (less than 10 um in 0.1 s: 0.1 mm/s), until the
+# settlement passes B/10 (15.2 mm).
 for _grids in (0, 1):
     CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_d45"),
                       name=f"footing_quarter_n{_grids}_clumps_d45_ml",
-                      **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)], hold_rest=(1e-5, 0.1))))
+                      **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)], hold_rest=(1e-5, 0.1),
+                             limit_total=True)))
 
 if __name__ == "__main__":
     for case in CASES:

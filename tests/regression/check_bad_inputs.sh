@@ -93,6 +93,7 @@ end_run_on_unknown        | 2 | check @C@/../../../cases/footing/ladder_check.to
 stop_wall_travel_zero     | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.distance=0 | key 'stages[7].stop_wall_travel.distance' = 0 ;; must be > 0 (m)
 stop_wall_travel_no_wall  | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_travel.wall="nope" | key 'stages[7].stop_wall_travel.wall' = 'nope' ;; names no [[walls]] entry
 stop_wall_rest_zero_time  | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_10kPa.stop_wall_rest.time=0 | key 'stages[7].stop_wall_rest.time' = 0 ;; must be > 0 (s): the window
+stop_wall_travel_since    | 2 | check @C@/../../../cases/footing/ladder_check.toml --set stages.load_20kPa.stop_wall_travel.since="load_90kPa" | key 'stages[8].stop_wall_travel.since' = 'load_90kPa' ;; names no earlier [[stages]] entry
 mass_scale_below_one      | 2 | check @C@/../../../cases/footing/mini.toml --set materials.pp.mass_scale=0.5 | key 'materials[1].mass_scale' = 0.5 ;; must be >= 1
 replace_unknown_group     | 2 | check @C@/../../../cases/footing/mini.toml --set stages.relax_1.replace_spheres.of=["layer_9"] | key 'stages[1].replace_spheres.of' ;; names no [[bodies]] group 'layer_9'
 footing_report_no_soil    | 2 | check @C@/../../../cases/footing/mini.toml --set report.soil="everything" | key 'report.soil' = 'everything' ;; names no [[selections]] entry

@@ -50,9 +50,16 @@ def main():
                       f"{name}: rms {res['final']['rms_speed']:.3g} <= {st['stop_speed']}")
             check(abs(r["held_pressure_MPa"][k] - want) <= 0.02 * want,
                   f"{name}: the servo holds {r['held_pressure_MPa'][k]:.5f} MPa within 2%")
-    travel = r["held_settlement_mm"][-1] - r["held_settlement_mm"][-2]
-    limit = 1e3 * stages[held[-1]]["stop_wall_travel"]["distance"]
-    check(limit <= travel < limit + 0.5, f"the plunge's travel {travel:.3f} mm >= {limit:.3f} mm")
+    stop = stages[held[-1]]["stop_wall_travel"]
+    # The travel counts from the start of its `since` stage (the first load, where the footing has
+    # just touched; the settlement counts from the first series row in it, up to 0.1 mm later)
+    # or of the plunge's own stage.
+    base = 0.0 if stop.get("since") == held[0] else r["held_settlement_mm"][-2]
+    travel, limit = r["held_settlement_mm"][-1] - base, 1e3 * stop["distance"]
+    check(limit - 0.1 <= travel < limit + 0.5, f"the travel {travel:.3f} mm since {stop.get('since', held[-1])} "
+          f">= {limit:.3f} mm")
+    check(r["held_settlement_mm"][-2] < limit or "since" not in stop,
+          "the settlement limit was not passed before the last load")
     check(all(b >= a - 0.05 for a, b in zip(r["held_settlement_mm"], r["held_settlement_mm"][1:])),
           f"settlement grows with the load: {r['held_settlement_mm']}")
     for other in sys.argv[2:]:
