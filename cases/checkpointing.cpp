@@ -97,8 +97,6 @@ io::CaseProgress make_progress(const RunContext& run, std::size_t stage,
     if (current->rest_window >= 0)
       p.stage_rest_mark = {static_cast<double>(current->rest_window), current->rest_mark.x(),
                            current->rest_mark.y(), current->rest_mark.z()};
-    if (current->travel_start.allFinite())
-      p.stage_travel_start.assign(current->travel_start.data(), current->travel_start.data() + 3);
   }
   for (const StageResult& r : run.completed)
     p.completed.push_back({r.name, r.end_reason, r.steps, r.time, r.wall_seconds, r.final});

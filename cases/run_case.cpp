@@ -321,8 +321,6 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
     if (resuming) {
       resume = {p.progress.stage_name, p.progress.stage_steps, p.progress.stage_time,
                 p.progress.stage_wall_seconds, "", {}};
-      if (p.progress.stage_travel_start.size() == 3)
-        resume.travel_start = core::Vec3(p.progress.stage_travel_start.data());
       if (const std::vector<double>& m = p.progress.stage_rest_mark; m.size() == 4) {
         resume.rest_window = static_cast<std::int64_t>(m[0]);
         resume.rest_mark = core::Vec3(m[1], m[2], m[3]);

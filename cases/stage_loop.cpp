@@ -244,15 +244,15 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
   if (resume) {
     result.steps = resume->steps;
     result.time = resume->time;
-    result.travel_start = resume->travel_start;
     result.rest_window = resume->rest_window;
     result.rest_mark = resume->rest_mark;
   }
-  if (stage.stop_travel_wall >= 0 && !result.travel_start.allFinite()) {
-    const auto from = run.travel_from.find(static_cast<std::int64_t>(index));
-    // (Not found: a restart from a file older than the key; the travel counts from here.)
-    result.travel_start = from != run.travel_from.end() ? from->second : s.walls[stage.stop_travel_wall].origin;
-  }
+  // Where this stage's stop_wall_travel counts from (set as its `since` stage began; missing
+  // after a restart from a file older than the key: from here).
+  const core::Vec3 travel_start =
+      stage.stop_travel_wall < 0 ? core::Vec3::Zero()
+                                 : run.travel_from.emplace(static_cast<std::int64_t>(index),
+                                                           s.walls[stage.stop_travel_wall].origin).first->second;
   const double wall_before = resume ? resume->wall_seconds : 0.0;
   const auto start = Clock::now();
   auto last_print = start;
@@ -310,7 +310,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       }
     }
     if (stage.stop_travel_wall >= 0 && result.steps % stage.check_interval == 0 &&
-        (s.walls[stage.stop_travel_wall].origin - result.travel_start).norm() >= stage.stop_travel) {
+        (s.walls[stage.stop_travel_wall].origin - travel_start).norm() >= stage.stop_travel) {
       result.end_reason = "stop_wall_travel";  // wall positions are the same on every rank
       break;
     }

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <mpi.h>
 
-#include <limits>
 #include <map>
 #include <string>
 
@@ -27,8 +26,6 @@ struct StageResult {
   double wall_seconds = 0.0;
   std::string end_reason;  // "stop_ratio", "max_steps", "max_time"; "interrupted": to continue
   core::Measures final;
-  // The stop_wall_travel wall's reference point as the stage began (NaN: none).
-  core::Vec3 travel_start = core::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   // stop_wall_rest: the window the wall was last marked in (-1: none yet) and where it was then.
   std::int64_t rest_window = -1;
   core::Vec3 rest_mark = core::Vec3::Zero();

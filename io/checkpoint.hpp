@@ -42,9 +42,9 @@
 //                snapshot_files (one per line); datasets completed_steps (S, int64),
 //                completed_time, completed_wall_seconds (S), completed_measures (S×12),
 //                completed_rms_speed (S; optional: older files lack it, read as NaN),
-//                stage_travel_start (1×3, optional: the running stage's stop_wall_travel
-//                wall as the stage began), stage_rest_mark (1×4, optional: its stop_wall_rest
-//                window index and the wall's reference point then),
+//                stage_rest_mark (1×4, optional: the running stage's stop_wall_rest
+//                window index and the wall's reference point then), travel_from (K×4,
+//                optional: stop_wall_travel references, stage index and point),
 //                selection_first (nsel+1, int64), selection_gid (int64),
 //                report_rows (R×report_columns; attrs report_columns, report_events (JSON)),
 //                report_reference (M×8, optional: footing report), snapshot_step (int64), snapshot_time
@@ -82,7 +82,6 @@ struct CaseProgress {
   std::int64_t stage_steps = 0;  // steps done in it; 0: it has not started (its set-up is due)
   double stage_time = 0.0;       // simulated seconds done in it (the stage loop's running sum)
   double stage_wall_seconds = 0.0;
-  std::vector<double> stage_travel_start;  // 3 values: its stop_wall_travel wall as it began; or empty
   std::vector<double> stage_rest_mark;     // 4 values: stop_wall_rest window index and mark; or empty
   std::vector<CompletedStage> completed;
   std::vector<std::string> selection_names;

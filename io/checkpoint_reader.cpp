@@ -305,7 +305,6 @@ CaseProgress read_progress(const CheckpointFile& f) {
   p.stage_steps = f.int_attribute("/case", "stage_steps");
   p.stage_time = f.double_attribute("/case", "stage_time");
   p.stage_wall_seconds = f.double_attribute("/case", "stage_wall_seconds");
-  if (f.has("case/stage_travel_start")) p.stage_travel_start = f.doubles("case/stage_travel_start", 3, 1);
   if (f.has("case/stage_rest_mark")) p.stage_rest_mark = f.doubles("case/stage_rest_mark", 4, 1);
   p.wall_seconds = f.double_attribute("/case", "wall_seconds");
   p.jobs = f.int_attribute("/case", "jobs");

@@ -571,8 +571,6 @@ void write_case(MPI_Comm comm, int rank, hid_t file, hid_t xfer, const CaseProgr
   write_replicated(comm, rank, g.get(), xfer, "completed_rms_speed", Type::kFloat64, 1, rms_speed);
   if (!p.stage_rest_mark.empty())
     write_replicated(comm, rank, g.get(), xfer, "stage_rest_mark", Type::kFloat64, 4, p.stage_rest_mark);
-  if (!p.stage_travel_start.empty())
-    write_replicated(comm, rank, g.get(), xfer, "stage_travel_start", Type::kFloat64, 3, p.stage_travel_start);
 
   std::vector<std::int64_t> sel_first{0}, sel_gid;
   for (const auto& gids : p.selection_gids) {
