@@ -45,13 +45,15 @@ void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std
   const io::ReportConfig& r = c.report;
   std::vector<double> target, pressure, settlement;
   std::vector<std::string> state;
+  std::vector<const std::vector<double>*> last_row(c.stages.size(), nullptr);  // each stage's last row
+  for (const std::vector<double>& row : rows) {
+    const auto k = static_cast<std::size_t>(row[ReportRowLayout::kStage]);
+    if (k < last_row.size()) last_row[k] = &row;
+  }
   for (std::size_t k = r.load_stage; k < end_reasons.size() && k < c.stages.size(); ++k) {
     const auto servo = c.stages[k].wall_servos.find(r.footing);
-    if (servo == c.stages[k].wall_servos.end()) continue;
-    const std::vector<double>* last = nullptr;
-    for (const std::vector<double>& row : rows)
-      if (row[ReportRowLayout::kStage] == static_cast<double>(k)) last = &row;
-    if (!last) continue;
+    const std::vector<double>* last = last_row[k];
+    if (servo == c.stages[k].wall_servos.end() || !last) continue;
     target.push_back(servo->second.target_stress / 1e6);
     pressure.push_back((*last)[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
     settlement.push_back((z0 - wall_origin(L, *last, w).z()) * 1e3);

@@ -635,11 +635,13 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
     s.quench = t.boolean("quench", false);
     if (t.has("end_run_on")) {
       s.end_run_on = t.strings("end_run_on");
-      static const char* reasons[] = {"stop_ratio", "stop_speed", "stop_wall_stress", "stop_wall_rest",
-                                      "stop_wall_travel", "max_steps", "max_time"};
+      static const std::vector<std::string> reasons{"stop_ratio",     "stop_speed",       "stop_wall_stress",
+                                                    "stop_wall_rest", "stop_wall_travel", "max_steps", "max_time"};
+      std::string all;
+      for (const std::string& r : reasons) all += (all.empty() ? "" : " ") + r;
       for (const std::string& r : s.end_run_on)
-        t.require(std::find(std::begin(reasons), std::end(reasons), r) != std::end(reasons), "end_run_on",
-                  str("'", r, "' is not an end reason (stop_ratio stop_speed stop_wall_stress stop_wall_rest stop_wall_travel max_steps max_time)"));
+        t.require(std::find(reasons.begin(), reasons.end(), r) != reasons.end(), "end_run_on",
+                  str("'", r, "' is not an end reason (", all, ")"));
     }
     if (t.has("replace_spheres")) s.replace = read_replacement(t, "replace_spheres", c);
     if (auto mats = t.table("materials")) {
@@ -703,10 +705,14 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         props->finish();
       }
     }
+    // The wall a stop condition watches.
+    auto stop_wall = [&](const TomlTable& stop) {
+      const int w = wall_index(c, stop.string("wall"));
+      stop.require(w >= 0, "wall", "names no [[walls]] entry");
+      return w;
+    };
     if (auto stop = t.table("stop_wall_stress")) {
-      const std::string wall = stop->string("wall");
-      s.stop_wall = wall_index(c, wall);
-      stop->require(s.stop_wall >= 0, "wall", "names no [[walls]] entry");
+      s.stop_wall = stop_wall(*stop);
       s.stop_stress = 1e3 * stop->number("stress_kPa");
       stop->require(s.stop_stress > 0.0, "stress_kPa", "must be > 0 (compression on the wall)");
       s.stop_area = stop->number("area");
@@ -714,8 +720,7 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       stop->finish();
     }
     if (auto stop = t.table("stop_wall_rest")) {
-      s.rest_wall = wall_index(c, stop->string("wall"));
-      stop->require(s.rest_wall >= 0, "wall", "names no [[walls]] entry");
+      s.rest_wall = stop_wall(*stop);
       s.rest_distance = stop->number("distance");
       stop->require(s.rest_distance > 0.0, "distance", "must be > 0 (m): the most the wall may move in a window at rest");
       s.rest_time = stop->number("time");
@@ -723,8 +728,7 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       stop->finish();
     }
     if (auto stop = t.table("stop_wall_travel")) {
-      s.stop_travel_wall = wall_index(c, stop->string("wall"));
-      stop->require(s.stop_travel_wall >= 0, "wall", "names no [[walls]] entry");
+      s.stop_travel_wall = stop_wall(*stop);
       s.stop_travel = stop->number("distance");
       stop->require(s.stop_travel > 0.0, "distance", "must be > 0 (m): the wall's travel since the stage began");
       if (stop->has("since")) {
