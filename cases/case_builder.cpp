@@ -155,6 +155,7 @@ std::vector<core::Material> stage_materials(const io::CaseConfig& c, const io::S
       else if (key == "damp_normal") m.damp_normal = value;
       else if (key == "damp_shear") m.damp_shear = value;
       else if (key == "local_damping") m.local_damping = value;
+      else if (key == "mass_scale") m.mass_scale = value;
     }
   }
   return materials;

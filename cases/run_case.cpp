@@ -130,10 +130,15 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
       throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
                            row.size(), " values, this case's have ", width));
   // Masses come from the checkpoint: a config whose density or mass_scale differs would pull
-  // with one weight and move with another (allowed config changes must not touch them).
+  // with one weight and move with another (allowed config changes must not touch them). They
+  // are those of the last stage begun, whose materials may scale them (stage `mass_scale`).
+  const std::int64_t begun = p.progress.stage - (p.progress.stage_steps > 0 ? 0 : 1);
+  const std::vector<core::Material> materials =
+      begun >= 0 ? stage_materials(p.config, p.config.stages[static_cast<std::size_t>(begun)])
+                 : p.config.materials;
   const core::BodyStore& bd = p.state.bodies;
   for (std::size_t b = 0; b < bd.size(); ++b) {
-    const double rho = p.state.materials[bd.material[b]].inertial_density();
+    const double rho = materials[bd.material[b]].inertial_density();
     const double expected = core::body_mass(p.state.templates[bd.tmpl[b]], rho, bd.scale[b]).mass;
     if (std::fabs(bd.mass[b] - expected) > 1e-9 * expected)
       throw InputError(str("checkpoint ", p.checkpoint.string(), ": body ", bd.gid[b], " has mass ",

@@ -14,6 +14,7 @@
 #include "cases/report_rows.hpp"
 #include "cases/selections.hpp"
 #include "cases/snapshots.hpp"
+#include "core/density_scaling.hpp"
 #include "core/forces.hpp"
 
 namespace dem::cases {
@@ -73,8 +74,8 @@ void place_above_bed(RunContext& run, std::size_t index, const std::string& name
   wall.origin.z() = top + gap - wall.mesh->box_min.z();
 }
 
-// What happens once as the stage begins: set wall velocities, actions on bodies, clump
-// replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
+// What happens once as the stage begins: the stage's density scaling, wall velocities, actions
+// on bodies, clump replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
 // may have changed them since.)
 void begin_stage(RunContext& run, std::size_t index) {
   const io::StageConfig& stage = run.config.stages[index];
@@ -82,6 +83,8 @@ void begin_stage(RunContext& run, std::size_t index) {
   if (run.pending)
     for (const PendingGroup& g : *run.pending)
       if (g.stage == static_cast<int>(index)) insert_group(s, g, run.collectives.rank() == 0);
+  // A stage's mass_scale (or the config's, after a stage that changed it) takes effect now.
+  core::match_inertia_to_materials(s.bodies, s.templates, s.materials);
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const auto it = stage.wall_velocities.find(s.walls[w].name);
     s.walls[w].velocity = it != stage.wall_velocities.end() ? it->second

@@ -650,16 +650,21 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         const auto props = mats->table(name);
         if (!props) mats->fail(name, "expected a table of material properties");
         for (const std::string& key : props->keys()) {
-          static const char* allowed[] = {"friction", "emod", "kratio", "damp_normal", "damp_shear", "local_damping"};
+          static const char* allowed[] = {"friction", "emod", "kratio", "damp_normal", "damp_shear", "local_damping", "mass_scale"};
           bool ok = false;
           for (const char* a : allowed) ok |= key == a;
-          if (!ok) props->fail(key, "can not be changed by a stage; allowed: friction emod kratio damp_normal damp_shear local_damping");
+          if (!ok) props->fail(key, "can not be changed by a stage; allowed: friction emod kratio damp_normal damp_shear local_damping mass_scale");
           const double v = props->number(key);
           s.material_overrides[name][key] = v;
           if (key == "friction") props->require(v >= 0.0, key, "must be >= 0");
           if (key == "emod" || key == "kratio") props->require(v > 0.0, key, "must be > 0");
           if (key == "damp_normal" || key == "damp_shear") props->require(v >= 0.0 && v <= 1.0, key, "must be in [0, 1]");
           if (key == "local_damping") props->require(v >= 0.0 && v < 1.0, key, "must be in [0, 1)");
+          if (key == "mass_scale") {
+            props->require(v >= 1.0 && std::isfinite(v), key, "must be >= 1");
+            props->require(!c.materials[core::find_material(c.materials, name)].is_wall, key,
+                           "applies to solid materials, not to a wall material");
+          }
         }
       }
     }

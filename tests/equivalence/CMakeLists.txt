@@ -94,3 +94,14 @@ add_test(NAME equivalence_footing_np1_np2
                  --set stages.load.max_time=0.01)
 set_tests_properties(equivalence_footing_np1_np2 PROPERTIES
                      TIMEOUT 900 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")
+
+# Density scaling switched by stages (mass_scale 1 -> 100 -> 1 on the sheet): the time step
+# follows the sheet's inertia in each stage; the same bits on 1 and 2 ranks, restarted in the scaled stage (1 -> 2) and at the boundary of its
+# start (2 -> 1), where the restart must find the first stage's masses in the checkpoint.
+add_test(NAME equivalence_mass_scale_stages_np1_np2
+         COMMAND bash -c "set -e; bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem> \
+${CMAKE_CURRENT_SOURCE_DIR}/mass_scale_stages.toml 1 2 '1>2@2200' '2>1@1500'; w=$(mktemp -d); trap 'rm -rf $w' EXIT; \
+$<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/mass_scale_stages.toml --out $w/run --quiet; \
+/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mass_scale_stages.py $w/run")
+set_tests_properties(equivalence_mass_scale_stages_np1_np2 PROPERTIES
+                     TIMEOUT 300 LABELS equivalence PROCESSORS 2 ENVIRONMENT "${DEM_MPI_ENV}")

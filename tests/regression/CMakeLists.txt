@@ -42,7 +42,7 @@ set_tests_properties(regression_direct_shear_mini PROPERTIES
 # The footing mini case (cases/footing/mini.toml): undercompaction layers, a geogrid sheet, the
 # footing loaded; physics and report checks, and the Fig 14-18 plots.
 add_test(NAME regression_footing_mini
-         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_sections.py footing_mini/plot footing_mini --depth 0.15 && ls footing_mini/plot_fig14.png footing_mini/plot_fig15.png footing_mini/plot_fig16.png footing_mini/plot_fig17.png footing_mini/plot_fig18.png")
+         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_sections.py footing_mini/plot footing_mini --depth 0.15 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/bed_profile.py footing_mini/checkpoints/$(cat footing_mini/checkpoints/latest) --layers 3 --png footing_mini/plot_profile.png && ls footing_mini/plot_fig14.png footing_mini/plot_fig15.png footing_mini/plot_fig16.png footing_mini/plot_fig17.png footing_mini/plot_fig18.png footing_mini/plot_profile.png")
 set_tests_properties(regression_footing_mini PROPERTIES
   LABELS regression
   TIMEOUT 900
@@ -64,3 +64,9 @@ set_tests_properties(regression_footing_ladder_np1_np2 PROPERTIES
 add_test(NAME regression_calibrate_search
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/check_calibrate.sh)
 set_tests_properties(regression_calibrate_search PROPERTIES LABELS regression TIMEOUT 120)
+
+# The bed's porosity profile and coordination (cases/footing/bed_profile.py) on a lattice whose
+# answers are known (porosity 1 - pi/6 per slab, Z = 5).
+add_test(NAME regression_bed_profile
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bed_profile.py)
+set_tests_properties(regression_bed_profile PROPERTIES LABELS regression TIMEOUT 120)

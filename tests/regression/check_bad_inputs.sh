@@ -48,6 +48,8 @@ unknown_material          | 2 | run @C@/unknown_material.toml --out @OUT@       
 set_unknown_entry         | 2 | run @C@/good.toml --out @OUT@ --set stages.nosuch.max_steps=5 | --set stages.nosuch.max_steps=5 ;; no entry 'nosuch'
 set_value_not_toml        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=abc | --set stages.settle.max_steps=abc ;; not valid TOML ;; strings need quotes
 set_without_equals        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps | --set stages.settle.max_steps ;; expected key=value
+stage_mass_scale_below_1  | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.materials.grain.mass_scale=0.5 | key 'stages[0].materials.grain.mass_scale' = 0.5 ;; must be >= 1
+stage_mass_scale_on_wall  | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.materials.steel.mass_scale=2 | key 'stages[0].materials.steel.mass_scale' = 2 ;; not to a wall material
 set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set numerics.skinn=0.1: unknown key 'numerics.skinn'
 cli_unknown_option        | 2 | run @C@/good.toml --out @OUT@ --bogus              | --bogus ;; not expected
 cli_no_subcommand         | 2 | frobnicate @C@/good.toml                           | A subcommand is required
