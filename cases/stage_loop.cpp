@@ -270,7 +270,8 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     result.time += s.dt;
     const bool series_due = s.step % out.series_interval == 0;
     const bool check_due = (stage.stop_ratio > 0.0 || stage.stop_speed > 0.0) &&
-                           result.steps >= stage.min_steps && result.steps % stage.check_interval == 0;
+                           result.steps >= stage.min_steps && result.time >= stage.min_time &&
+                           result.steps % stage.check_interval == 0;
     if (series_due || check_due) {
       const core::Measures m = core::measure(s, run.collectives);
       ratio = m.unbalanced_ratio;
@@ -303,6 +304,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
       if (window > result.rest_window) {
         const core::Vec3& x = s.walls[stage.rest_wall].origin;
         const bool rested = result.rest_window >= 0 && result.steps >= stage.min_steps &&
+                            result.time >= stage.min_time &&
                             (x - result.rest_mark).norm() < stage.rest_distance;
         result.rest_window = window;
         result.rest_mark = x;

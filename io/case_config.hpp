@@ -166,6 +166,7 @@ struct StageConfig {
   double stop_ratio = -1.0;        // unbalanced-force ratio tolerance; < 0: not used
   double stop_speed = -1.0;        // m/s: rms speed of the free bodies; < 0: not used
   std::int64_t min_steps = 0;
+  double min_time = 0.0;  // s of stage time before the ratio, speed and rest checks
   std::int64_t check_interval = 10;  // steps between ratio checks
   std::optional<double> local_damping;
   std::optional<core::Vec3> gravity;

@@ -624,6 +624,8 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
       t.fail("name", "a stage needs max_steps or max_time (a bound, also with stop_ratio or stop_speed)");
     s.min_steps = t.integer("min_steps", 0);
     t.require(s.min_steps >= 0, "min_steps", "must be >= 0");
+    s.min_time = t.number("min_time", 0.0);
+    t.require(s.min_time >= 0.0 && std::isfinite(s.min_time), "min_time", "must be >= 0 (s)");
     s.check_interval = t.integer("check_interval", 10);
     t.require(s.check_interval >= 1, "check_interval", "must be >= 1 (steps)");
     if (t.has("local_damping")) {

@@ -318,6 +318,7 @@ name = "compact"         # surface pressure by a servo platen on the frictionles
 max_time = {p["compact_time"]:g}
 stop_speed = {p["compact_speed"]:g}
 min_steps = 500
+min_time = {p["compact_time"] / 5:g}    # a bed at rest must not end it before the platen has set it moving
 [stages.materials.limestone]
 friction = 0.0
 [stages.walls.top]

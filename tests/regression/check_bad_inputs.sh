@@ -50,6 +50,7 @@ set_value_not_toml        | 2 | run @C@/good.toml --out @OUT@ --set stages.settl
 set_without_equals        | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps | --set stages.settle.max_steps ;; expected key=value
 stage_mass_scale_below_1  | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.materials.grain.mass_scale=0.5 | key 'stages[0].materials.grain.mass_scale' = 0.5 ;; must be >= 1
 stage_mass_scale_on_wall  | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.materials.steel.mass_scale=2 | key 'stages[0].materials.steel.mass_scale' = 2 ;; not to a wall material
+stage_min_time_negative   | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.min_time=-1.0 | key 'stages[0].min_time' = -1.0 ;; must be >= 0 (s)
 set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set numerics.skinn=0.1: unknown key 'numerics.skinn'
 cli_unknown_option        | 2 | run @C@/good.toml --out @OUT@ --bogus              | --bogus ;; not expected
 cli_no_subcommand         | 2 | frobnicate @C@/good.toml                           | A subcommand is required
@@ -103,6 +104,7 @@ footing_report_no_stage   | 2 | check @C@/../../../cases/footing/mini.toml --set
 good                      | 0 | run @C@/good.toml --out @OUT@ --quiet               |
 good_clumps               | 0 | run @C@/good_clumps.toml --out @OUT@               | template dumbbell (pebbles): 2 pebbles ;; [settle] done: 20 steps
 good_verbose_set          | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.max_steps=5 --set stages.0.min_steps=2 | [settle] done: 5 steps ;; ended by max_steps
+good_min_time_defers_stop | 0 | run @C@/good.toml --out @OUT@ --set stages.settle.stop_speed=100 --set stages.settle.max_steps=400 --set stages.settle.min_time=0.001 | [settle] done: 160 steps ;; ended by stop_speed
 good_geogrid              | 0 | run @C@/good_geogrid.toml --out @OUT@              | case good_geogrid: 271 bodies ;; [pull] done: 20 steps
 good_bonds                | 0 | run @C@/good_bonds.toml --out @OUT@                | case good_bonds: 8 bodies ;; [settle] done: 20 steps
 shipped_cantilever        | 0 | check @C@/../../../cases/cantilever/cantilever.toml  | cantilever.toml: valid ;; "bodies": 1576
