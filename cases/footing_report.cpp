@@ -43,20 +43,32 @@ core::Quat quat_of(const double* p) { return core::Quat(p[4], p[5], p[6], p[7]);
 void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std::vector<std::vector<double>>& rows,
                     const std::vector<std::string>& end_reasons, int w, double z0, json& j) {
   const io::ReportConfig& r = c.report;
-  std::vector<double> target, pressure, settlement;
+  std::vector<double> target, pressure, settlement, rate;
   std::vector<std::string> state;
-  std::vector<const std::vector<double>*> last_row(c.stages.size(), nullptr);  // each stage's last row
+  std::vector<std::vector<const std::vector<double>*>> stage_rows(c.stages.size());  // in time order
   for (const std::vector<double>& row : rows) {
     const auto k = static_cast<std::size_t>(row[ReportRowLayout::kStage]);
-    if (k < last_row.size()) last_row[k] = &row;
+    if (k < stage_rows.size()) stage_rows[k].push_back(&row);
   }
   for (std::size_t k = r.load_stage; k < end_reasons.size() && k < c.stages.size(); ++k) {
     const auto servo = c.stages[k].wall_servos.find(r.footing);
-    const std::vector<double>* last = last_row[k];
-    if (servo == c.stages[k].wall_servos.end() || !last) continue;
+    if (servo == c.stages[k].wall_servos.end() || stage_rows[k].empty()) continue;
+    const std::vector<double>& last = *stage_rows[k].back();
     target.push_back(servo->second.target_stress / 1e6);
-    pressure.push_back((*last)[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
-    settlement.push_back((z0 - wall_origin(L, *last, w).z()) * 1e3);
+    pressure.push_back(last[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
+    settlement.push_back((z0 - wall_origin(L, last, w).z()) * 1e3);
+    // The settlement rate as the hold ended, over its last rest window (0.1 s without one), or
+    // over the whole stage if it was shorter: how far from rest a "creeping" load was.
+    const double window = c.stages[k].rest_wall >= 0 ? c.stages[k].rest_time : 0.1;
+    const double t_end = last[ReportRowLayout::kTime];
+    const std::vector<double>* from = stage_rows[k].front();
+    for (auto it = stage_rows[k].rbegin(); it != stage_rows[k].rend(); ++it)
+      if ((**it)[ReportRowLayout::kTime] <= t_end - window) {
+        from = *it;
+        break;
+      }
+    const double span = t_end - (*from)[ReportRowLayout::kTime];
+    rate.push_back(span > 0.0 ? (wall_origin(L, *from, w).z() - wall_origin(L, last, w).z()) / span * 1e3 : 0.0);
     const std::string& why = end_reasons[k];
     state.push_back(why == "stop_speed" || why == "stop_ratio" || why == "stop_wall_rest" ? "settled"
                     : why == "stop_wall_travel"                ? "plunged"
@@ -67,6 +79,7 @@ void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std
   j["held_pressure_MPa"] = pressure;
   j["held_settlement_mm"] = settlement;
   j["held_state"] = state;
+  j["held_rate_mm_s"] = rate;
   // The bearing capacity lies between the last load held and the first the footing plunged
   // under (null: it plunged under none).
   double held = 0.0;

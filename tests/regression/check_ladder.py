@@ -50,6 +50,15 @@ def main():
                       f"{name}: rms {res['final']['rms_speed']:.3g} <= {st['stop_speed']}")
             check(abs(r["held_pressure_MPa"][k] - want) <= 0.02 * want,
                   f"{name}: the servo holds {r['held_pressure_MPa'][k]:.5f} MPa within 2%")
+            if rest == "stop_wall_rest":  # the rate over the last window: below D/T (rows 1 ms apart)
+                w = st["stop_wall_rest"]
+                limit = 1e3 * w["distance"] / w["time"]
+                check(0.0 <= r["held_rate_mm_s"][k] < 1.2 * limit,
+                      f"{name}: at rest, rate {r['held_rate_mm_s'][k]:.4f} mm/s < {limit:.3f} mm/s")
+        elif state[k] == "plunged" and "stop_wall_rest" in st:
+            w = st["stop_wall_rest"]
+            check(r["held_rate_mm_s"][k] > 1e3 * w["distance"] / w["time"],
+                  f"{name}: plunging at {r['held_rate_mm_s'][k]:.3f} mm/s, faster than the rest rate")
     stop = stages[held[-1]]["stop_wall_travel"]
     # The travel counts from the start of its `since` stage (the first load, where the footing has
     # just touched; the settlement counts from the first series row in it, up to 0.1 mm later)
