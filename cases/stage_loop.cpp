@@ -75,8 +75,8 @@ void place_above_bed(RunContext& run, std::size_t index, const std::string& name
 }
 
 // What happens once as the stage begins: the stage's density scaling, wall velocities, actions
-// on bodies, clump replacement, a rebuild. (A restart in the stage finds the velocities in the checkpoint: a servo
-// may have changed them since.)
+// on bodies, clump replacement, a rebuild. (A restart in the stage finds the velocities in the
+// checkpoint: a servo may have changed them since.)
 void begin_stage(RunContext& run, std::size_t index) {
   const io::StageConfig& stage = run.config.stages[index];
   core::State& s = run.state;

@@ -654,8 +654,12 @@ void read_stages(const TomlTable& top, CaseConfig& c) {
         for (const std::string& key : props->keys()) {
           static const char* allowed[] = {"friction", "emod", "kratio", "damp_normal", "damp_shear", "local_damping", "mass_scale"};
           bool ok = false;
-          for (const char* a : allowed) ok |= key == a;
-          if (!ok) props->fail(key, "can not be changed by a stage; allowed: friction emod kratio damp_normal damp_shear local_damping mass_scale");
+          std::string all;
+          for (const char* a : allowed) {
+            ok |= key == a;
+            all += str(all.empty() ? "" : " ", a);
+          }
+          if (!ok) props->fail(key, "can not be changed by a stage; allowed: " + all);
           const double v = props->number(key);
           s.material_overrides[name][key] = v;
           if (key == "friction") props->require(v >= 0.0, key, "must be >= 0");
