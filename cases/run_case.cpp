@@ -97,6 +97,12 @@ struct Prepared {
   std::vector<std::string> warnings;
 };
 
+// The last stage whose set-up has run at the checkpoint (-1: none): the stage in progress, or
+// the one before it when the checkpoint was written as that one ended.
+int last_stage_begun(const io::CaseProgress& progress) {
+  return static_cast<int>(progress.stage) - (progress.stage_steps > 0 ? 0 : 1);
+}
+
 // Replaces the state built from the config by the checkpoint's.
 void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
              core::RebuildReference& reference) {
@@ -132,7 +138,7 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   // Masses come from the checkpoint: a config whose density or mass_scale differs would pull
   // with one weight and move with another (allowed config changes must not touch them). They
   // are those of the last stage begun, whose materials may scale them (stage `mass_scale`).
-  const std::int64_t begun = p.progress.stage - (p.progress.stage_steps > 0 ? 0 : 1);
+  const int begun = last_stage_begun(p.progress);
   const std::vector<core::Material> materials =
       begun >= 0 ? stage_materials(p.config, p.config.stages[static_cast<std::size_t>(begun)])
                  : p.config.materials;
@@ -160,7 +166,7 @@ Prepared prepare(const RunOptions& o, MPI_Comm comm, core::Collectives& col) {
   if (!o.restart.empty()) {
     restore(p, o, col, reference);
     // Groups of stages that have begun are in the checkpoint already.
-    const int begun = static_cast<int>(p.progress.stage) - (p.progress.stage_steps > 0 ? 0 : 1);
+    const int begun = last_stage_begun(p.progress);
     std::erase_if(p.built.pending, [&](const PendingGroup& g) { return g.stage <= begun; });
     // Walls switched by the stages so far, before the first lists are made (a switch later
     // would force a rebuild, and a new time step, that the uninterrupted run did not have).

@@ -85,14 +85,13 @@ def mean_surface(x, y, top, plan, column=0.05):
     return float(np.mean(highest[np.isfinite(highest)]))
 
 
-def coordination(pairs, n):
-    """Z and the mechanical Z_m of n bodies with the given distinct contact pairs (indices)."""
-    degree = np.bincount(pairs.ravel(), minlength=n) if len(pairs) else np.zeros(n, int)
-    c = len(pairs)
-    n0, n1 = int(np.sum(degree == 0)), int(np.sum(degree == 1))
-    z = 2.0 * c / n if n else 0.0
-    zm = (2.0 * c - n1) / (n - n0 - n1) if n - n0 - n1 > 0 else 0.0
-    return z, zm, degree
+def coordination(degree):
+    """Z = the mean contact count, the mechanical Z_m = (2C - N1)/(N - N0 - N1) without the
+    bodies of 0 or 1 contacts (None where undefined), and the rattler count N0 + N1."""
+    n, n0, n1 = len(degree), int(np.sum(degree == 0)), int(np.sum(degree == 1))
+    z = float(np.mean(degree)) if n else None
+    zm = float((np.sum(degree) - n1) / (n - n0 - n1)) if n - n0 - n1 > 0 else None
+    return z, zm, n0 + n1
 
 
 def profile(path, layers=1):
@@ -154,28 +153,27 @@ def profile(path, layers=1):
     i1, i2 = index_of(g1), index_of(g2)
     keep = ((flags & 1) == 1) & (i1 >= 0) & (i2 >= 0) & (i1 != i2)
     pairs = np.unique(np.sort(np.stack([i1[keep], i2[keep]], axis=1), axis=1), axis=0)
-    z, zm, degree = coordination(pairs, len(soil_gid))
+    degree = np.bincount(pairs.ravel(), minlength=len(soil_gid)) if len(pairs) else np.zeros(len(soil_gid), int)
+    z, zm, rattlers = coordination(degree)
     centre_z = x[soil][:, 2]
     slab_of = np.clip(np.searchsorted(edges, centre_z, side="right") - 1, 0, n_layers - 1)
     slabs = []
     for s in range(n_layers):
         members = slab_of == s
-        d = degree[members]
-        nn, n0, n1 = len(d), int(np.sum(d == 0)), int(np.sum(d == 1))
+        sz, szm, sr = coordination(degree[members])
         slabs.append({
             "z_lo": float(edges[s]), "z_hi": float(edges[s + 1]), "porosity": float(porosity[s]),
             "porosity_pebbles": float(porosity_pebbles[s]),
-            "bodies": int(nn), "coordination": float(np.mean(d)) if nn else None,
-            "mechanical_coordination": float((np.sum(d) - n1) / (nn - n0 - n1)) if nn - n0 - n1 > 0 else None,
-            "rattlers": n0 + n1})
+            "bodies": int(np.sum(members)), "coordination": sz, "mechanical_coordination": szm,
+            "rattlers": sr})
     bed_solid = float(np.sum(solid))
     out = {
         "checkpoint": str(path), "soil_bodies": int(soil.sum()), "geogrid_particles": int(grid.sum()),
         "surface_m": surface, "plan_m": [list(map(float, p)) for p in plan],
         "porosity": 1.0 - bed_solid / (area * surface),
         "porosity_pebbles": 1.0 - float(np.sum(solid_pebbles)) / (area * surface),
-        "pebble_fill": [float(v) for v in fill], "coordination": z,
-        "mechanical_coordination": zm, "rattlers": int(np.sum(degree <= 1)), "slabs": slabs,
+        "pebble_fill": [float(v) for v in fill], "coordination": z if z is not None else 0.0,
+        "mechanical_coordination": zm if zm is not None else 0.0, "rattlers": rattlers, "slabs": slabs,
         "geogrid_mean_z_m": float(np.mean(x[grid][:, 2])) if grid.any() else None,
     }
     return out
