@@ -32,9 +32,9 @@ json measure_fabric(const core::State& s, const core::BoxRegion& region, core::C
     if (static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned) continue;  // counted once
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
       if (!pl.touching[p]) continue;
-      const core::Vec3& x = pl.slot[p].point;
-      if ((x.array() < region.lo.array()).any() || (x.array() > region.hi.array()).any()) continue;
       const int j = pl.partner[p];
+      const core::Vec3 x = core::pair_contact(pb.x[i], pb.r[i], pb.x[j], pb.r[j]).point;
+      if ((x.array() < region.lo.array()).any() || (x.array() > region.hi.array()).any()) continue;
       // Seen from pebble i (side 1): the normal from j to i, the force on i (minus the slot's).
       const core::Vec3 n = (pb.x[i] - pb.x[j]).normalized();
       const core::Vec3 f = -pl.slot[p].force;

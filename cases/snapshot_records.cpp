@@ -45,9 +45,11 @@ ContactRecords contact_records(const core::State& s) {
   for (std::size_t i = 0; i < n_csr; ++i) {
     if (static_cast<std::size_t>(pb.body[i]) >= s.bodies.n_owned) continue;  // the owner writes
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
-      if (pl.touching[p])
-        add_contact(out, pb.x[i], pb.x[pl.partner[p]], pl.history[p], pl.slot[p].force,
-                    pl.slot[p].point, -1);
+      if (pl.touching[p]) {
+        const int j = pl.partner[p];
+        add_contact(out, pb.x[i], pb.x[j], pl.history[p], pl.slot[p].force,
+                    core::pair_contact(pb.x[i], pb.r[i], pb.x[j], pb.r[j]).point, -1);
+      }
   }
   const core::WallContactList& wl = s.wall_contacts;
   for (std::size_t e = 0; e < wl.size(); ++e) {

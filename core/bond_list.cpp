@@ -47,7 +47,7 @@ void build_bond_list(BondList& list, const PebbleStore& pb, const PairList& pair
                           ? BondSection{}
                           : bond_section(models[list.bonds[k].model], pb.r[list.pebble1[k]],
                                          pb.r[list.pebble2[k]]);
-  list.slot.assign(n, PairSlot{Vec3::Zero(), Vec3::Zero()});
+  list.slot.assign(n, BondSlot{Vec3::Zero(), Vec3::Zero()});
   list.moment.assign(n, Vec3::Zero());
   list.body_first.assign(n_owned_bodies + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {

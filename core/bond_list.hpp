@@ -22,6 +22,12 @@
 
 namespace dem::core {
 
+// Result of a bond's step: the force on pebble 2 and the contact point.
+struct BondSlot {
+  Vec3 force;
+  Vec3 point;
+};
+
 struct Bond {
   std::int64_t key1, key2;  // pebble keys, key1 < key2
   int model;                // index into State::bond_models
@@ -43,7 +49,7 @@ struct BondList {
   // Made at each rebuild, aligned to bonds:
   std::vector<int> pebble1, pebble2;
   std::vector<BondSection> section;
-  std::vector<PairSlot> slot;   // force on pebble 2 and contact point of this step
+  std::vector<BondSlot> slot;   // force on pebble 2 and contact point of this step
   std::vector<Vec3> moment;     // pair moment on body 2 of this step
   // Gather: per owned body b, entries [body_first[b], body_first[b+1]) = 2 * bond + side
   // (side 0: the body holds pebble 1, side 1: pebble 2), in bond order.

@@ -25,26 +25,43 @@ void compute_pair_forces(State& s) {
   const double dt = s.dt;
   pl.side1_force.resize(n);
   pl.side1_torque.resize(n);
+  // Raw pointers in locals: the stores to `touching` (unsigned char, which may alias anything)
+  // would otherwise make the compiler reload every vector's data pointer after each of them.
+  const Vec3* px = pb.x.data();
+  const double* pr = pb.r.data();
+  const int* pbody = pb.body.data();
+  const int* pmat = pb.material.data();
+  const Vec3* bx = bd.x.data();
+  const Vec3* bv = bd.v.data();
+  const Vec3* bw = bd.w.data();
+  const double* bmass = bd.mass.data();
+  const int* first = pl.first.data();
+  const int* partner = pl.partner.data();
+  ContactHistory* history = pl.history.data();
+  unsigned char* touching = pl.touching.data();
+  PairSlot* slot = pl.slot.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = pb.x[i];
-    const double ri = pb.r[i];
-    const int bi = pb.body[i];
-    const int mi = pb.material[i];
-    const double m1 = bd.mass[bi];
-    const Vec3 x1 = bd.x[bi];
-    const Vec3 v1 = bd.v[bi], w1 = bd.w[bi];
+    const Vec3 xi = px[i];
+    const double ri = pr[i];
+    const int bi = pbody[i];
+    const int mi = pmat[i];
+    const double m1 = bmass[bi];
+    const Vec3 x1 = bx[bi];
+    const Vec3 v1 = bv[bi], w1 = bw[bi];
     Vec3 f_side1 = Vec3::Zero(), t_side1 = Vec3::Zero();
-    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
-      const int j = pl.partner[p];
-      const Vec3 d = pb.x[j] - xi;
-      const double rj = pb.r[j];
+    const int p_end = first[i + 1];
+    for (int p = first[i]; p < p_end; ++p) {
+      const int j = partner[p];
+      // Slots lie in gather order, scattered here: fetch a few pairs ahead for writing.
+      const Vec3 d = px[j] - xi;
+      const double rj = pr[j];
       const double rsum = ri + rj;
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
-        if (pl.touching[p]) {  // separation: history ends, the slot adds nothing from now on
-          pl.touching[p] = 0;
-          pl.history[p] = ContactHistory{};
-          pl.slot[p].force = Vec3::Zero();
+        if (touching[p]) {  // separation: history ends, the slot adds nothing from now on
+          touching[p] = 0;
+          history[p] = ContactHistory{};
+          slot[p] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
       }
@@ -55,25 +72,25 @@ void compute_pair_forces(State& s) {
                        " have coincident centres; check the initial packing");
         continue;
       }
-      const int bj = pb.body[j];
-      const Vec3 nrm = d * (1.0 / dist);
-      const double overlap = rsum - dist;
-      const Vec3 xc = xi + (ri - 0.5 * overlap) * nrm;  // middle of the overlap
-      const ContactLaw& law = s.laws.get(mi, pb.material[j]);
+      const int bj = pbody[j];
+      const PairContact c = pair_contact(xi, ri, d, rsum, dist);
+      const Vec3& xc = c.point;
+      const ContactLaw& law = s.laws.get(mi, pmat[j]);
       // kn = pi E* r_min^2 / (R1 + R2) (eqs 1-4) and m_c kn with m_c = m1 m2 / (m1 + m2), from
       // one division.
-      const double m2 = bd.mass[bj];
-      const double r_min = std::fmin(ri, rj);
+      const double m2 = bmass[bj];
+      const double r_min = ri < rj ? ri : rj;
       const double k0 = std::numbers::pi * law.emod * r_min * r_min / (rsum * (m1 + m2));
+      const Vec3 x2 = bx[bj];
       ContactGeometry g;
-      g.normal = nrm;
-      g.overlap = overlap;
-      g.rel_vel = (bd.v[bj] + bd.w[bj].cross(xc - bd.x[bj])) - (v1 + w1.cross(xc - x1));
+      g.normal = c.normal;
+      g.overlap = c.overlap;
+      g.rel_vel = (bv[bj] + bw[bj].cross(xc - x2)) - (v1 + w1.cross(xc - x1));
       g.kn = k0 * (m1 + m2);
       g.mass_kn = k0 * m1 * m2;
-      const Vec3 force = linear_contact_force(law, g, dt, pl.history[p]);
-      pl.slot[p] = {force, xc};
-      pl.touching[p] = 1;
+      const Vec3 force = linear_contact_force(law, g, dt, history[p]);
+      slot[p] = {force, (xc - x2).cross(force)};
+      touching[p] = 1;
       f_side1 -= force;
       t_side1 -= (xc - x1).cross(force);
     }
@@ -182,17 +199,14 @@ void gather_forces(State& s) {
       f += pl.side1_force[i];
       t += pl.side1_torque[i];
     }
-    // Side 2: the body gets +F. Slots of pairs not touching hold a zero force (and a finite
-    // point), so they add exact zeros: no branch.
-    const int k_end = pl.gather_first[b + 1];
-    for (int k = pl.gather_first[b]; k < k_end; ++k) {
-      // Slots of side 2 are scattered in memory: fetch a few ahead (the next bodies' lists
-      // follow this one in gather_pair).
+    // Side 2: the body gets +F and its moment, from its slots in canonical order. Slots of pairs
+    // not touching hold zeros, so they add exact zeros: no branch.
+    for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
       if (k + 8 < static_cast<int>(pl.gather_pair.size()))
         __builtin_prefetch(&pl.slot[pl.gather_pair[k + 8]]);
-      const PairSlot& slot = pl.slot[pl.gather_pair[k]];
-      f += slot.force;
-      t += (slot.point - xb).cross(slot.force);
+      const PairSlot& sl = pl.slot[pl.gather_pair[k]];
+      f += sl.force;
+      t += sl.torque;
     }
     for (int e = wl.body_first[b]; e < wl.body_first[b + 1]; ++e) {
       for (int k = 0; k < wl.n_touch[e]; ++k) {
@@ -205,7 +219,7 @@ void gather_forces(State& s) {
     const BondList& bl = s.bonds;
     for (int e = bl.body_first[b]; e < bl.body_first[b + 1]; ++e) {
       const int k = bl.entry[e] >> 1;
-      const PairSlot& slot = bl.slot[k];
+      const BondSlot& slot = bl.slot[k];
       const Vec3 m = (slot.point - xb).cross(slot.force) + bl.moment[k];
       if (bl.entry[e] & 1) {
         f += slot.force;

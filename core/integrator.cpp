@@ -6,9 +6,11 @@ namespace dem::core {
 
 namespace {
 
-// PFC local damping of one component (MODELS.md a.5), sign(0) = 0 without branches.
+// PFC local damping of one component (MODELS.md a.5): f - alpha |f| sign(v), sign(0) = 0, as
+// selects (the bits of the product form: a times +-1 or 0 is exact).
 inline double damped(double f, double v, double alpha) {
-  return f - alpha * std::fabs(f) * ((v > 0.0) - (v < 0.0));
+  const double a = alpha * std::fabs(f);
+  return v > 0.0 ? f - a : (v < 0.0 ? f + a : f);
 }
 
 inline Quat normalised(const Quat& q) {
@@ -94,11 +96,17 @@ void integrate(State& s) {
       const double spin_kick = dt_v / bd.inertia[b][0];
       for (int c = 0; c < 3; ++c)
         if (!(dof & (kFixWx << c))) w[c] += spin_kick * moment[c];
-      if (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0)
-        bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
     }
-    if (s.quench) zero_free_velocities(bd, b);
   }
+  // The spheres' orientations in a loop of their own: each is a long chain of dependent
+  // operations, and short iterations let the processor overlap several of them.
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    const Vec3& w = bd.w[b];
+    if (bd.tmpl[b] == kSphereTemplate && (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0))
+      bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
+  }
+  if (s.quench)
+    for (std::size_t b = 0; b < bd.n_owned; ++b) zero_free_velocities(bd, b);
 }
 
 }  // namespace dem::core

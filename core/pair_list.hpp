@@ -7,9 +7,11 @@
 // in which one of its pebbles is side 1 (pebble by pebble, partners by key: the CSR order; summed
 // already in pass 1), then the pairs in which it is side 2 (its gather list, sorted by (partner
 // key, own key)). So its force sum does not depend on array order or rank count.
+// Pass 1 also forms the moment of the side-2 force, so the gather only adds.
 // History lifetime: created on first touch, reset when the pebbles separate, carried across a
 // rebuild by a merge-join on the pebble keys.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -24,11 +26,29 @@ struct KeyedHistory {
   ContactHistory h;
 };
 
-// Result of pass 1 for one pair: the force on side 2 and the contact point.
+// Result of pass 1 for one pair: the force on side 2 and its moment about side 2's body centre.
 struct PairSlot {
   Vec3 force;
+  Vec3 torque;
+};
+
+// Contact frame of two touching pebbles (MODELS.md a.1): unit normal i -> j, overlap and the
+// contact point in the middle of the overlap. Pass 1 and the contact output both use it, so the
+// point written out has the bits pass 1 used.
+struct PairContact {
+  Vec3 normal;
+  double overlap;
   Vec3 point;
 };
+inline PairContact pair_contact(const Vec3& xi, double ri, const Vec3& d, double rsum, double dist) {
+  const Vec3 nrm = d * (1.0 / dist);
+  const double overlap = rsum - dist;
+  return {nrm, overlap, xi + (ri - 0.5 * overlap) * nrm};
+}
+inline PairContact pair_contact(const Vec3& xi, double ri, const Vec3& xj, double rj) {
+  const Vec3 d = xj - xi;
+  return pair_contact(xi, ri, d, ri + rj, std::sqrt(d.squaredNorm()));
+}
 
 struct PairList {
   std::vector<int> first;     // pairs of pebble i: [first[i], first[i+1])

@@ -450,14 +450,17 @@ for _factor, _sets in ((1.5, [(1, "clumps")]),
                           radius=0.011325 * _factor, footing=0.076, grids=_grids,
                           particles=_particles, velocity=0.05, near=0.3))
 
-# The d45 quarter beds (N = 0 and 1, clumps) loaded as the experiment was: held loads 20 kPa
-# apart to 600 kPa, each until the footing rests (less than 10 um in 0.1 s: 0.1 mm/s), until the
-# settlement passes B/10 (15.2 mm).
-for _grids in (0, 1):
-    CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_d45"),
-                      name=f"footing_quarter_n{_grids}_clumps_d45_ml",
-                      **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)], hold_rest=(1e-5, 0.1),
-                             limit_total=True)))
+# The d45 and d34 quarter beds (N = 0 and 1, clumps) loaded as the experiment was: held loads
+# 20 kPa apart to 600 kPa, each until the footing rests (less than 10 um in 0.1 s: 0.1 mm/s),
+# until the settlement passes B/10 (15.2 mm). The d34 N = 0 bed is the N = 1 bed without the sheet.
+CASES.append(dict(next(c for c in CASES if c["name"] == "footing_quarter_n1_clumps_d34"),
+                  name="footing_quarter_n0_clumps_d34", grids=0))
+for _size in ("d45", "d34"):
+    for _grids in (0, 1):
+        CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_{_size}"),
+                          name=f"footing_quarter_n{_grids}_clumps_{_size}_ml",
+                          **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)],
+                                 hold_rest=(1e-5, 0.1), limit_total=True)))
 
 if __name__ == "__main__":
     for case in CASES:
