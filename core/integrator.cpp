@@ -54,10 +54,6 @@ void zero_free_velocities(BodyStore& bd, std::size_t b) {
 
 }  // namespace
 
-Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v) {
-  return q * (q.conjugate() * v).cwiseProduct(factors);
-}
-
 Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v) {
   return apply_world_scaling(q, principal, v);
 }

@@ -23,7 +23,10 @@ void integrate(State& state);
 // A diag(f) A^T v for the rotation A of q (body -> world): a body-frame diagonal tensor applied
 // in the world frame; with f = I or 1/I the world inertia (or its inverse) of a body with
 // principal moments I.
-Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v);
+// Inline: the clump rotation calls it twice per body and step.
+inline Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& v) {
+  return q * (q.conjugate() * v).cwiseProduct(factors);
+}
 Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
 Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
 // angmom[b] = I_world w[b]: call after setting w of a body by hand.
