@@ -52,7 +52,6 @@ void compute_pair_forces(State& s) {
     const int p_end = first[i + 1];
     for (int p = first[i]; p < p_end; ++p) {
       const int j = partner[p];
-      // Slots lie in gather order, scattered here: fetch a few pairs ahead for writing.
       const Vec3 d = px[j] - xi;
       const double rj = pr[j];
       const double rsum = ri + rj;
