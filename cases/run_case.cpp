@@ -114,14 +114,28 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
   const auto start = std::chrono::steady_clock::now();
   p.progress = io::read_checkpoint(p.checkpoint, expect, p.state, reference, p.warnings);
   p.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Selections by name. A changed config (--allow-config-change) may drop selections, e.g. a
+  // bed without its sheet continuing from the checkpoint of the bed with it, but not add any:
+  // the members of a selection are recorded as its bodies enter.
   std::vector<std::string> names;
   for (const Selection& sel : p.built.selections) names.push_back(sel.name);
-  if (names != p.progress.selection_names)
+  const std::vector<std::string>& saved = p.progress.selection_names;
+  if (names != saved && !o.allow_config_change)
     throw InputError(str("checkpoint ", p.checkpoint.string(),
                          ": its selections differ from the config's"));
-  for (std::size_t k = 0; k < p.built.selections.size(); ++k)
-    p.built.selections[k].gids.assign(p.progress.selection_gids[k].begin(),
-                                p.progress.selection_gids[k].end());
+  for (std::size_t k = 0; k < p.built.selections.size(); ++k) {
+    const auto it = std::find(saved.begin(), saved.end(), names[k]);
+    if (it == saved.end())
+      throw InputError(str("checkpoint ", p.checkpoint.string(), ": it has no selection '",
+                           names[k], "' of the config (a changed config may drop selections, ",
+                           "not add them)"));
+    const auto& gids = p.progress.selection_gids[it - saved.begin()];
+    p.built.selections[k].gids.assign(gids.begin(), gids.end());
+  }
+  for (const std::string& name : saved)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      p.warnings.push_back(str("checkpoint ", p.checkpoint.string(), ": its selection '", name,
+                               "' is not in the config and is dropped"));
   try {
     if (!nlohmann::json::parse(p.progress.report_events).is_array())
       throw InputError(str("checkpoint ", p.checkpoint.string(),
@@ -130,11 +144,21 @@ void restore(Prepared& p, const RunOptions& o, core::Collectives& col,
     throw InputError(str("checkpoint ", p.checkpoint.string(),
                          ": /case attribute report_events is not JSON (", e.what(), ")"));
   }
+  // Report rows of another layout (a config with other selections, under
+  // --allow-config-change) cannot continue: they are dropped, and the report starts here.
   const int width = report_row_layout(p.state, p.built.selections).width();
   for (const auto& row : p.progress.report_rows)
-    if (static_cast<int>(row.size()) != width)
-      throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
-                           row.size(), " values, this case's have ", width));
+    if (static_cast<int>(row.size()) != width) {
+      if (!o.allow_config_change)
+        throw InputError(str("checkpoint ", p.checkpoint.string(), ": its report rows have ",
+                             row.size(), " values, this case's have ", width));
+      p.warnings.push_back(str("checkpoint ", p.checkpoint.string(), ": its ",
+                               p.progress.report_rows.size(), " report rows have ", row.size(),
+                               " values, this case's have ", width,
+                               ": dropped, the report starts at the restart"));
+      p.progress.report_rows.clear();
+      break;
+    }
   // Masses come from the checkpoint: a config whose density or mass_scale differs would pull
   // with one weight and move with another (allowed config changes must not touch them). They
   // are those of the last stage begun, whose materials may scale them (stage `mass_scale`).

@@ -85,6 +85,33 @@ expect other_walls "holds walls [floor, lid]" "$work/walls.h5"
 expect config_changed "written with config hash" "$good" --set materials.0.friction=0.4
 expect mass_changed "a restart cannot change a density or mass_scale" "$good" --allow-config-change --set materials.0.mass_scale=50
 expect density_changed "a restart cannot change a density or mass_scale" "$good" --allow-config-change --set materials.1.density=2000.0
+# Selections: a checkpoint with a selection the config lacks restarts only when allowed (the
+# selection is dropped, with a warning); one that lacks a selection of the config never does.
+mutate extra_selection 'f["case"].attrs["selection_names"] = np.bytes_("left\nright\nsheet"); sf = f["case/selection_first"][:]; del f["case/selection_first"]; f["case/selection_first"] = np.append(sf, sf[-1])'
+expect extra_selection "its selections differ from the config's" "$work/extra_selection.h5"
+mutate missing_selection 'f["case"].attrs["selection_names"] = np.bytes_("left"); sf = f["case/selection_first"][:2]; del f["case/selection_first"]; f["case/selection_first"] = sf; g = f["case/selection_gid"][:sf[-1]]; del f["case/selection_gid"]; f["case/selection_gid"] = g'
+expect missing_selection "it has no selection 'right' of the config" "$work/missing_selection.h5" --allow-config-change
+rc=0
+mpirun -np 1 "$dem" run "$config" --out "$work/branch" --quiet --restart "$work/extra_selection.h5" \
+    --allow-config-change --stop-at-step 2600 > "$work/branch.log" 2>&1 || rc=$?
+if [ "$rc" -eq 0 ] && grep -qF "its selection 'sheet' is not in the config and is dropped" "$work/branch.log"; then
+  echo "ok   dropped_selection: restarts, warns"
+else
+  echo "FAIL dropped_selection: exit $rc"; cat "$work/branch.log"; failures=$((failures + 1))
+fi
+# Report rows of another layout: refused, or dropped with a warning when allowed.
+mutate report_width 'f["case"].attrs["report_columns"] = np.int64(3); del f["case/report_rows"]; f["case/report_rows"] = np.zeros((2, 3))'
+expect report_width "its report rows have 3 values" "$work/report_width.h5"
+rc=0
+mpirun -np 1 "$dem" run "$config" --out "$work/branch2" --quiet --restart "$work/report_width.h5" \
+    --allow-config-change --stop-at-step 2600 > "$work/branch2.log" 2>&1 || rc=$?
+if [ "$rc" -eq 0 ] && grep -qF "its 2 report rows have 3 values" "$work/branch2.log" &&
+   grep -qF "dropped, the report starts at the restart" "$work/branch2.log"; then
+  echo "ok   dropped_report_rows: restarts, warns"
+else
+  echo "FAIL dropped_report_rows: exit $rc"; cat "$work/branch2.log"; failures=$((failures + 1))
+fi
+
 rm -rf "$work/fresh"
 rc=0
 mpirun -np 1 "$dem" run "$config" --out "$work/fresh" --quiet --restart latest > "$work/latest.log" 2>&1 || rc=$?
