@@ -80,18 +80,18 @@ void compute_pair_forces(State& s) {
       const double m2 = bmass[bj];
       const double r_min = ri < rj ? ri : rj;
       const double k0 = std::numbers::pi * law.emod * r_min * r_min / (rsum * (m1 + m2));
-      const Vec3 x2 = bx[bj];
+      const Vec3 lever1 = xc - x1, lever2 = xc - bx[bj];  // contact point from each centre
       ContactGeometry g;
       g.normal = c.normal;
       g.overlap = c.overlap;
-      g.rel_vel = (bv[bj] + bw[bj].cross(xc - x2)) - (v1 + w1.cross(xc - x1));
+      g.rel_vel = (bv[bj] + bw[bj].cross(lever2)) - (v1 + w1.cross(lever1));
       g.kn = k0 * (m1 + m2);
       g.mass_kn = k0 * m1 * m2;
       const Vec3 force = linear_contact_force(law, g, dt, history[p]);
-      slot[p] = {force, (xc - x2).cross(force)};
+      slot[p] = {force, lever2.cross(force)};
       touching[p] = 1;
       f_side1 -= force;
-      t_side1 -= (xc - x1).cross(force);
+      t_side1 -= lever1.cross(force);
     }
     pl.side1_force[i] = f_side1;
     pl.side1_torque[i] = t_side1;
