@@ -17,10 +17,14 @@ args=(--quiet --set stages.pour.max_time=1.0 --set stages.settle.max_time=0.5
       --set output.checkpoint_interval=500 --set output.snapshot_interval=5000)
 RANDOM=$seed
 
-start=$(date +%s)
+start=$(date +%s.%N)
 mpirun -np 1 "$dem" run "$config" --out "$work/reference" "${args[@]}" > "$work/reference.log" 2>&1 ||
   { cat "$work/reference.log"; echo "FAIL: the uninterrupted run"; exit 1; }
-reference_seconds=$(( $(date +%s) - start ))
+reference_seconds=$(/usr/bin/python3 -c "print(f'{$(date +%s.%N) - $start:.2f}')")
+# A random kill lands 0.1-1.0 x (reference time / KILLS) after start-up, so the killed runs
+# together compute at most ~3/4 of the case on any machine, fast or slow, and it cannot end
+# before the last kill (a fixed window did, on a faster CI machine).
+window_ms=$(/usr/bin/python3 -c "print(max(100, round(1000 * $reference_seconds / $kills)))")
 # The random kills count from the end of dem's start-up (MPI init can take seconds on a VM):
 # measured once, as the time `dem --help` takes.
 t0=$(date +%s.%N); "$dem" --help > /dev/null 2>&1 || true
@@ -49,8 +53,8 @@ for i in $(seq 1 "$kills"); do
     done
   else
     sleep "$startup"
-    sleep "$(( RANDOM % 1500 / 1000 )).$(printf '%03d' $(( RANDOM % 1000 )))"
-    sleep 0.5
+    delay_ms=$(( window_ms / 10 + RANDOM % (window_ms * 9 / 10) ))
+    sleep "$(( delay_ms / 1000 )).$(printf '%03d' $(( delay_ms % 1000 )))"
   fi
   if ! kill -0 "$pid" 2>/dev/null; then
     wait "$pid" || { tail -20 "$work/crashed.log"; echo "FAIL: run $i exited on its own with an error"; exit 1; }
