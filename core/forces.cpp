@@ -4,8 +4,8 @@
 
 #include <array>
 #include <cmath>
-#include <numbers>
 
+#include "core/errors.hpp"
 #include "core/linear_contact.hpp"
 
 namespace dem::core {
@@ -16,87 +16,6 @@ inline Vec3 point_velocity(const BodyStore& b, int i, const Vec3& p) {
   return b.v[i] + b.w[i].cross(p - b.x[i]);
 }
 }  // namespace
-
-void compute_pair_forces(State& s) {
-  const PebbleStore& pb = s.pebbles;
-  const BodyStore& bd = s.bodies;
-  PairList& pl = s.pairs;
-  const std::size_t n = pb.size();
-  const double dt = s.dt;
-  pl.side1_force.resize(n);
-  pl.side1_torque.resize(n);
-  // Raw pointers in locals: the stores to `touching` (unsigned char, which may alias anything)
-  // would otherwise make the compiler reload every vector's data pointer after each of them.
-  const Vec3* px = pb.x.data();
-  const double* pr = pb.r.data();
-  const int* pbody = pb.body.data();
-  const int* pmat = pb.material.data();
-  const Vec3* bx = bd.x.data();
-  const Vec3* bv = bd.v.data();
-  const Vec3* bw = bd.w.data();
-  const double* bmass = bd.mass.data();
-  const int* first = pl.first.data();
-  const int* partner = pl.partner.data();
-  ContactHistory* history = pl.history.data();
-  unsigned char* touching = pl.touching.data();
-  PairSlot* slot = pl.slot.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = px[i];
-    const double ri = pr[i];
-    const int bi = pbody[i];
-    const int mi = pmat[i];
-    const double m1 = bmass[bi];
-    const Vec3 x1 = bx[bi];
-    const Vec3 v1 = bv[bi], w1 = bw[bi];
-    Vec3 f_side1 = Vec3::Zero(), t_side1 = Vec3::Zero();
-    const int p_end = first[i + 1];
-    for (int p = first[i]; p < p_end; ++p) {
-      const int j = partner[p];
-      const Vec3 d = px[j] - xi;
-      const double rj = pr[j];
-      const double rsum = ri + rj;
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= rsum * rsum) {
-        if (touching[p]) {  // separation: history ends, the slot adds nothing from now on
-          touching[p] = 0;
-          history[p] = ContactHistory{};
-          slot[p] = {Vec3::Zero(), Vec3::Zero()};
-        }
-        continue;
-      }
-      const double dist = std::sqrt(dist2);
-      if (dist == 0.0) {
-        s.faults.raise("pebbles ", pb.key[i] >> 16, ":", pb.key[i] & 0xffff, " and ",
-                       pb.key[j] >> 16, ":", pb.key[j] & 0xffff,
-                       " have coincident centres; check the initial packing");
-        continue;
-      }
-      const int bj = pbody[j];
-      const PairContact c = pair_contact(xi, ri, d, rsum, dist);
-      const Vec3& xc = c.point;
-      const ContactLaw& law = s.laws.get(mi, pmat[j]);
-      // kn = pi E* r_min^2 / (R1 + R2) (eqs 1-4) and m_c kn with m_c = m1 m2 / (m1 + m2), from
-      // one division.
-      const double m2 = bmass[bj];
-      const double r_min = ri < rj ? ri : rj;
-      const double k0 = std::numbers::pi * law.emod * r_min * r_min / (rsum * (m1 + m2));
-      const Vec3 lever1 = xc - x1, lever2 = xc - bx[bj];  // contact point from each centre
-      ContactGeometry g;
-      g.normal = c.normal;
-      g.overlap = c.overlap;
-      g.rel_vel = (bv[bj] + bw[bj].cross(lever2)) - (v1 + w1.cross(lever1));
-      g.kn = k0 * (m1 + m2);
-      g.mass_kn = k0 * m1 * m2;
-      const Vec3 force = linear_contact_force(law, g, dt, history[p]);
-      slot[p] = {force, lever2.cross(force)};
-      touching[p] = 1;
-      f_side1 -= force;
-      t_side1 -= lever1.cross(force);
-    }
-    pl.side1_force[i] = f_side1;
-    pl.side1_torque[i] = t_side1;
-  }
-}
 
 void compute_bond_forces(State& s) {
   const PebbleStore& pb = s.pebbles;
@@ -175,7 +94,7 @@ void compute_wall_forces(State& s) {
       g.overlap = -t.gap;
       g.rel_vel = point_velocity(bd, b, xc) - wall.surface_velocity(t.point);
       g.kn = linear_kn_wall(law.emod, pb.r[i]);
-      g.mass_kn = bd.mass[b] * g.kn;
+      g.c_crit = 2.0 * std::sqrt(bd.mass[b] * g.kn);
       wl.slot_force[e * kMaxWallTouches + k] = linear_contact_force(law, g, s.dt, next[k].h);
       wl.slot_point[e * kMaxWallTouches + k] = xc;
     }

@@ -30,7 +30,7 @@ struct ContactGeometry {
   double overlap;    // R1 + R2 - d (> 0 when touching)
   Vec3 rel_vel;      // velocity of piece 2 minus piece 1 at the contact point
   double kn;         // normal stiffness (eq 1)
-  double mass_kn;    // m_c kn with m_c = m1 m2 / (m1 + m2), or m for a wall contact (dashpots)
+  double c_crit;     // 2 sqrt(m_c kn), m_c = m1 m2 / (m1 + m2), or m for a wall contact (dashpots)
 };
 
 // kn from eqs 1-4 for two pebbles (r_wall <= 0 for a pebble pair).
@@ -78,7 +78,7 @@ inline double linear_kn_wall(double emod, double r) { return std::numbers::pi * 
 
   Vec3 force = fn * n + fs;
   if (law.damp_normal > 0.0 || law.damp_shear > 0.0) {
-    const double c_crit = 2.0 * std::sqrt(g.mass_kn);  // 2 sqrt(m_c kn)
+    const double c_crit = g.c_crit;
     if (law.damp_normal > 0.0) {
       double fnd = -law.damp_normal * c_crit * un;
       if ((law.dashpot_mode & 1) && fn + fnd < 0.0) fnd = -fn;  // "no tension" modes 1 and 3

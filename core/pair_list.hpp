@@ -50,12 +50,21 @@ inline PairContact pair_contact(const Vec3& xi, double ri, const Vec3& xj, doubl
   return pair_contact(xi, ri, d, ri + rj, std::sqrt(d.squaredNorm()));
 }
 
+// Contact constants of one pair from radii, masses and E* (eqs 1-4): kn and the dashpots'
+// critical coefficient 2 sqrt(m_c kn). Formed at each rebuild (update_pair_stiffness); every
+// change of radii, masses or laws (stage start, clump replacement, mass scaling) forces one.
+struct PairStiffness {
+  double kn;
+  double c_crit;
+};
+
 struct PairList {
   std::vector<int> first;     // pairs of pebble i: [first[i], first[i+1])
   std::vector<int> partner;   // pebble j of each pair
   std::vector<ContactHistory> history;
   std::vector<unsigned char> touching;  // 1 where the slot holds this step's force
   std::vector<PairSlot> slot;
+  std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
   // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
   // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
   std::vector<Vec3> side1_force, side1_torque;
