@@ -386,6 +386,7 @@ core::State build_state(const io::CaseConfig& c, BuildOutputs* outputs) {
                              "' (walls push along their normal); move the region or the wall"));
   s.gravity = c.gravity;
   s.skin = c.skin;
+  s.track_sphere_orientation = c.sphere_orientation;
   s.dt_control.automatic = c.dt_auto;
   s.dt_control.safety = c.dt_safety;
   s.dt_control.fixed_dt = c.dt;

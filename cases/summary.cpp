@@ -43,6 +43,7 @@ json resolved_parameters(const io::CaseConfig& c, const core::State& s, std::int
           {"dt_critical_estimate", s.dt_critical},
           {"dt_safety", c.dt_safety},
           {"skin", c.skin},
+          {"sphere_orientation", c.sphere_orientation},
           {"gravity", vec(c.gravity)},
           {"integrator", "leapfrog (PFC central difference), half-step velocities"},
           {"materials", materials}};

@@ -60,6 +60,10 @@ struct State {
   std::int64_t step = 0;
   std::int64_t rebuilds = 0;
   bool force_rebuild = true;
+  // Integrate the orientation of single spheres (PFC: "orientation tracking"). Off, a sphere's
+  // quaternion keeps its initial value; nothing in the dynamics reads it (its one pebble sits at
+  // its centre and its inertia is isotropic), only output does.
+  bool track_sphere_orientation = true;
   // Reduce the full wall reactions over the ranks inside every advance() (unit tests). The stage
   // loop turns this off: servo walls then get only what the servo acts on each step, and the
   // full reactions are reduced when output is written.

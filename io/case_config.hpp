@@ -232,6 +232,7 @@ struct CaseConfig {
   double dt_safety = 0.5;
   bool allow_dt_above_critical = false;
   double skin = 0.0;
+  bool sphere_orientation = true;  // integrate the orientation of single spheres
   core::Vec3 gravity = core::Vec3(0, 0, -9.81);
   std::vector<core::Material> materials;
   std::vector<core::PairOverride> pairs;

@@ -228,6 +228,7 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
   c.skin = num->number("skin");
   num->require(c.skin > 0.0 && std::isfinite(c.skin), "skin", "must be > 0 (m)");
   c.gravity = num->vec3("gravity", c.gravity);
+  c.sphere_orientation = num->boolean("sphere_orientation", true);
   num->finish();
 
   for (const TomlTable& t : top.array_of_tables("materials")) {
