@@ -59,12 +59,30 @@ done
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi=(mpirun -np "$RANKS")
 ((RANKS > $(nproc))) && mpi+=(--oversubscribe)
-say "2/4 uninterrupted: ${mpi[*]} dem run $CASE --out $WORK/ref --quiet"
-t=$SECONDS
-rc=0
-"${mpi[@]}" "$WORK/dem" run "$CASE" --out "$WORK/ref" --quiet >"$WORK/ref.log" 2>&1 || rc=$?
-ref_s=$((SECONDS - t))
-((rc == 0)) || { tail -n 20 "$WORK/ref.log" >&2; fail "uninterrupted run exited $rc (log $WORK/ref.log)"; }
+# reference [dem args]: the uninterrupted run into $WORK/ref, its time in ref_s.
+reference() {
+    say "2/4 uninterrupted: ${mpi[*]} dem run $CASE --out $WORK/ref --quiet $*"
+    rm -rf "$WORK/ref"
+    local t=$SECONDS rc=0
+    "${mpi[@]}" "$WORK/dem" run "$CASE" --out "$WORK/ref" --quiet "$@" >"$WORK/ref.log" 2>&1 || rc=$?
+    ref_s=$((SECONDS - t))
+    ((rc == 0)) || { tail -n 20 "$WORK/ref.log" >&2; fail "uninterrupted run exited $rc (log $WORK/ref.log)"; }
+}
+CASE_SET=()
+reference
+# Three jobs of ~14 s need a run of about 45 s: on a faster machine the default case's settle stage
+# is held longer (min_steps from the measured steps per second), and the reference run again.
+if [[ $CASE == cases/settling_bed/mini.toml ]] && ((ref_s < 45)); then
+    settle_steps=$(/usr/bin/python3 -c "
+import json, sys
+s = json.load(open(sys.argv[1]))
+rate = s['steps'] / max(1, $ref_s)
+settle = next(x['steps'] for x in s['stages'] if x['name'] == 'settle')
+print(settle + int(rate * (45 - $ref_s)))" "$WORK/ref/summary.json")
+    CASE_SET=(--set "stages.settle.min_steps=$settle_steps")
+    say "    ${ref_s}s is short for three jobs: the settle stage held to $settle_steps steps"
+    reference "${CASE_SET[@]}"
+fi
 [[ -f $WORK/ref/summary.json ]] || fail "uninterrupted run wrote no $WORK/ref/summary.json"
 [[ -f $WORK/ref/done ]] || fail "uninterrupted run wrote no done marker $WORK/ref/done (the chain needs it)"
 ref_hash=$(hash_of "$WORK/ref/summary.json")
@@ -87,7 +105,8 @@ fi
 t=$SECONDS
 chain=$WORK/chain
 SIGNAL_GRACE=${SIGNAL_GRACE:-5} bash "$HERE/submit_chain.sh" "$CASE" --out "$chain" --ranks "$RANKS" \
-    --time "$TIME_LIMIT" --walltime-margin "$MARGIN" --max-jobs "$MAX_JOBS" --dem "$WORK/dem" --quiet ||
+    --time "$TIME_LIMIT" --walltime-margin "$MARGIN" --max-jobs "$MAX_JOBS" --dem "$WORK/dem" --quiet \
+    "${CASE_SET[@]}" ||
     fail "submit_chain.sh failed"
 seen=0
 status=""
