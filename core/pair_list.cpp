@@ -9,43 +9,50 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
   const std::size_t n = pb.size();
   const double reach_max = 2.0 * pb.r_max + skin;
   grid.build(pb.x, n, reach_max, 4 * n + 64);
-  pairs.first.assign(n + 1, 0);
-  pairs.partner.clear();
   const auto& dims = grid.dims();
   const auto& start = grid.start();
   const auto& items = grid.items();
-  std::vector<int> found;
-  for (std::size_t i = 0; i < n; ++i) {
-    pairs.first[i] = static_cast<int>(pairs.partner.size());
-    const Vec3& xi = pb.x[i];
-    const std::int64_t ki = pb.key[i];
-    const bool owned_i = i < pb.n_owned;
-    const auto c = grid.coords_of(xi);
-    found.clear();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = c[2] + dz;
-      if (z < 0 || z >= dims[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = c[1] + dy;
-        if (y < 0 || y >= dims[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = c[0] + dx;
-          if (x < 0 || x >= dims[0]) continue;
-          const int cell = grid.index(x, y, z);
-          for (int s = start[cell]; s < start[cell + 1]; ++s) {
-            const int j = items[s];
-            if (pb.key[j] <= ki || pb.body[j] == pb.body[i]) continue;
-            if (!owned_i && static_cast<std::size_t>(j) >= pb.n_owned) continue;
-            const double reach = pb.r[i] + pb.r[j] + skin;
-            if ((pb.x[j] - xi).squaredNorm() < reach * reach) found.push_back(j);
+  // Each cell against itself and its 13 forward neighbours (half of the 26), so every pebble
+  // pair is tested once; the pair is then stored under its lower key. The rows, sorted by the
+  // partner's key, are the list a full 27-cell search per pebble gives.
+  static constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},
+                                          {-1, -1, 1}, {0, -1, 1}, {1, -1, 1}, {-1, 0, 1},
+                                          {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},
+                                          {1, 1, 1}};
+  std::vector<std::pair<int, int>> found;  // (lower key, higher key) pebble indices
+  auto test = [&](int i, int j) {
+    if (pb.body[j] == pb.body[i]) return;
+    if (static_cast<std::size_t>(i) >= pb.n_owned && static_cast<std::size_t>(j) >= pb.n_owned)
+      return;  // a pair is kept where at least one pebble is owned
+    const double reach = pb.r[i] + pb.r[j] + skin;
+    if ((pb.x[j] - pb.x[i]).squaredNorm() >= reach * reach) return;
+    found.push_back(pb.key[i] < pb.key[j] ? std::pair{i, j} : std::pair{j, i});
+  };
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        const int cell = grid.index(x, y, z);
+        for (int s = start[cell]; s < start[cell + 1]; ++s) {
+          const int i = items[s];
+          for (int t = s + 1; t < start[cell + 1]; ++t) test(i, items[t]);
+          for (const auto& o : kForward) {
+            const int nx = x + o[0], ny = y + o[1], nz = z + o[2];
+            if (nx < 0 || nx >= dims[0] || ny < 0 || ny >= dims[1] || nz >= dims[2]) continue;
+            const int other = grid.index(nx, ny, nz);
+            for (int t = start[other]; t < start[other + 1]; ++t) test(i, items[t]);
           }
         }
       }
-    }
-    std::sort(found.begin(), found.end(), [&](int a, int b) { return pb.key[a] < pb.key[b]; });
-    pairs.partner.insert(pairs.partner.end(), found.begin(), found.end());
-  }
-  pairs.first[n] = static_cast<int>(pairs.partner.size());
+  // CSR by the lower-key pebble, partners sorted by key.
+  pairs.first.assign(n + 1, 0);
+  for (const auto& [i, j] : found) ++pairs.first[i + 1];
+  for (std::size_t i = 0; i < n; ++i) pairs.first[i + 1] += pairs.first[i];
+  pairs.partner.resize(found.size());
+  std::vector<int> fill(pairs.first.begin(), pairs.first.end() - 1);
+  for (const auto& [i, j] : found) pairs.partner[fill[i]++] = j;
+  for (std::size_t i = 0; i < n; ++i)
+    std::sort(pairs.partner.begin() + pairs.first[i], pairs.partner.begin() + pairs.first[i + 1],
+              [&](int a, int b) { return pb.key[a] < pb.key[b]; });
   pairs.history.assign(pairs.partner.size(), ContactHistory{});
   pairs.touching.assign(pairs.partner.size(), 0);
   pairs.slot.assign(pairs.partner.size(), PairSlot{Vec3::Zero(), Vec3::Zero()});
