@@ -19,6 +19,7 @@ class CellGrid {
   std::array<int, 3> coords_of(const Vec3& p) const;
   int index(int ix, int iy, int iz) const { return (iz * dims_[1] + iy) * dims_[0] + ix; }
   const std::array<int, 3>& dims() const { return dims_; }
+  double inv_cell_size() const { return inv_h_; }  // 1 / edge (the cap may have enlarged it)
   // Points in cell c: items()[start()[c] .. start()[c+1]).
   const std::vector<int>& start() const { return start_; }
   const std::vector<int>& items() const { return items_; }

@@ -1,20 +1,64 @@
 #include "core/pair_list.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <numeric>
 
 namespace dem::core {
 
+// Pebbles larger than r_small form a class of their own: the cells are sized for the small ones,
+// and the large ones search a wider cube of cells. Picked from a histogram of r / r_max by a cost
+// model (cell visits plus candidate tests per pebble, at the bed's mean density); with one size,
+// or where no split pays, r_small = r_max and every pebble uses the 27 cells around it.
+double pair_search_small_radius(const PebbleStore& pb, double skin) {
+  const std::size_t n = pb.size();
+  if (n == 0 || pb.r_max <= 0.0) return pb.r_max;
+  constexpr int kBins = 10;
+  std::array<std::size_t, kBins + 1> count{};
+  std::array<double, kBins + 1> largest{};
+  Vec3 lo = pb.x[0], hi = pb.x[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const int k = std::min(kBins, static_cast<int>(kBins * pb.r[i] / pb.r_max));
+    ++count[k];
+    largest[k] = std::max(largest[k], pb.r[i]);
+    lo = lo.cwiseMin(pb.x[i]);
+    hi = hi.cwiseMax(pb.x[i]);
+  }
+  const double reach_max = 2.0 * pb.r_max + skin;
+  const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(reach_max));
+  const double density = static_cast<double>(n) / (extent.x() * extent.y() * extent.z());
+  // Cost of one pebble that visits `cells` cells of edge h (a candidate test counts twice a visit).
+  auto cost = [&](double cells, double h) { return cells * (1.0 + 2.0 * density * h * h * h); };
+  double best_cost = static_cast<double>(n) * cost(14.0, reach_max), best_r = pb.r_max;
+  std::size_t n_small = 0;
+  double r_small = 0.0;
+  for (int c = 0; c < kBins; ++c) {  // bins below c are small
+    n_small += count[c];
+    r_small = std::max(r_small, largest[c]);
+    if (n_small == 0 || n_small == n) continue;
+    const double h = 2.0 * r_small + skin;
+    const double side = 2.0 * std::ceil(reach_max / h) + 1.0;
+    const double total = static_cast<double>(n_small) * cost(14.0, h) +
+                         static_cast<double>(n - n_small) * cost(side * side * side, h);
+    if (total < best_cost) best_cost = total, best_r = r_small;
+  }
+  return best_r;
+}
+
 void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGrid& grid) {
   const std::size_t n = pb.size();
   const double reach_max = 2.0 * pb.r_max + skin;
-  grid.build(pb.x, n, reach_max, 4 * n + 64);
+  const double r_small = pair_search_small_radius(pb, skin);
+  grid.build(pb.x, n, 2.0 * r_small + skin, 4 * n + 64);
   const auto& dims = grid.dims();
   const auto& start = grid.start();
   const auto& items = grid.items();
-  // Each cell against itself and its 13 forward neighbours (half of the 26), so every pebble
-  // pair is tested once; the pair is then stored under its lower key. The rows, sorted by the
-  // partner's key, are the list a full 27-cell search per pebble gives.
+  auto large = [&](int i) { return pb.r[i] > r_small; };
+  // Small pebbles: each cell against itself and its 13 forward neighbours (half of the 26), so
+  // every pair is tested once; the pair is then stored under its lower key. Large pebbles: the
+  // cube of cells within reach of any partner, each large-large pair from its lower index. The
+  // rows, sorted by the partner's key, are the list a full search per pebble gives.
   static constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},
                                           {-1, -1, 1}, {0, -1, 1}, {1, -1, 1}, {-1, 0, 1},
                                           {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},
@@ -28,21 +72,41 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
     if ((pb.x[j] - pb.x[i]).squaredNorm() >= reach * reach) return;
     found.push_back(pb.key[i] < pb.key[j] ? std::pair{i, j} : std::pair{j, i});
   };
+  std::vector<int> large_pebbles;
   for (int z = 0; z < dims[2]; ++z)
     for (int y = 0; y < dims[1]; ++y)
       for (int x = 0; x < dims[0]; ++x) {
         const int cell = grid.index(x, y, z);
         for (int s = start[cell]; s < start[cell + 1]; ++s) {
           const int i = items[s];
-          for (int t = s + 1; t < start[cell + 1]; ++t) test(i, items[t]);
+          if (large(i)) {
+            large_pebbles.push_back(i);
+            continue;
+          }
+          for (int t = s + 1; t < start[cell + 1]; ++t)
+            if (!large(items[t])) test(i, items[t]);
           for (const auto& o : kForward) {
             const int nx = x + o[0], ny = y + o[1], nz = z + o[2];
             if (nx < 0 || nx >= dims[0] || ny < 0 || ny >= dims[1] || nz >= dims[2]) continue;
             const int other = grid.index(nx, ny, nz);
-            for (int t = start[other]; t < start[other + 1]; ++t) test(i, items[t]);
+            for (int t = start[other]; t < start[other + 1]; ++t)
+              if (!large(items[t])) test(i, items[t]);
           }
         }
       }
+  const int m = static_cast<int>(std::ceil(reach_max * grid.inv_cell_size() * (1.0 + 1e-12)));
+  for (const int i : large_pebbles) {
+    const auto c = grid.coords_of(pb.x[i]);
+    for (int z = std::max(0, c[2] - m); z <= std::min(dims[2] - 1, c[2] + m); ++z)
+      for (int y = std::max(0, c[1] - m); y <= std::min(dims[1] - 1, c[1] + m); ++y)
+        for (int x = std::max(0, c[0] - m); x <= std::min(dims[0] - 1, c[0] + m); ++x) {
+          const int cell = grid.index(x, y, z);
+          for (int t = start[cell]; t < start[cell + 1]; ++t) {
+            const int j = items[t];
+            if (!large(j) || j > i) test(i, j);
+          }
+        }
+  }
   // CSR by the lower-key pebble, partners sorted by key.
   pairs.first.assign(n + 1, 0);
   for (const auto& [i, j] : found) ++pairs.first[i + 1];

@@ -75,6 +75,9 @@ struct PairList {
   std::size_t size() const { return partner.size(); }
 };
 
+// Radius below which (inclusive) pebbles are searched on cells of 2 r_small + skin; larger ones
+// search a wider cube of those cells. r_max where one cell size serves all (one size of pebble).
+double pair_search_small_radius(const PebbleStore& pebbles, double skin);
 // Builds pairs with centre distance < r_i + r_j + skin.
 void build_pair_list(PairList& pairs, const PebbleStore& pebbles, double skin, CellGrid& grid);
 // Touching histories sorted by (key1, key2), to survive a rebuild.

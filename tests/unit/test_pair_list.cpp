@@ -53,3 +53,53 @@ TEST_CASE("neighbour list equals the brute-force pair set on random clouds", "[u
     CHECK(listed == brute_force_pairs(pb, s.state.skin));
   }
 }
+
+TEST_CASE("neighbour list with two size classes equals the brute-force pair set",
+          "[unit][neighbors]") {
+  // A footing bed in a fill stage: a few large spheres poured over many small pebbles, so the
+  // small ones get cells of their own size and the large ones search a wider cube.
+  dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
+  const std::uint64_t seed = 5;
+  for (int k = 0; k < 3000; ++k) {
+    const bool big = k % 60 == 0;
+    Vec3 x;
+    for (int d = 0; d < 3; ++d) x[d] = 0.2 * dem::core::counter_uniform(seed, 9, k, d);
+    const double r = big ? 0.012 + 0.005 * dem::core::counter_uniform(seed, 9, k, 7)
+                         : 0.0015 + 0.0015 * dem::core::counter_uniform(seed, 9, k, 7);
+    s.add_sphere(x, r);
+  }
+  s.state.skin = 0.001;
+  s.start();
+  const auto& pb = s.state.pebbles;
+  const double r_small = dem::core::pair_search_small_radius(pb, s.state.skin);
+  CHECK(r_small < 0.5 * pb.r_max);  // the two classes are in use
+  std::set<std::pair<long, long>> listed;
+  for (std::size_t i = 0; i < pb.size(); ++i)
+    for (int p = s.state.pairs.first[i]; p < s.state.pairs.first[i + 1]; ++p) {
+      const long ki = pb.key[i], kj = pb.key[s.state.pairs.partner[p]];
+      CHECK(ki < kj);
+      if (p > s.state.pairs.first[i]) CHECK(pb.key[s.state.pairs.partner[p - 1]] < kj);  // by key
+      listed.insert({ki, kj});
+    }
+  CHECK(listed.size() == s.state.pairs.size());
+  const auto expected = brute_force_pairs(pb, s.state.skin);
+  CHECK(listed == expected);
+  // Pairs with a large pebble are among them (the wide search found them).
+  CHECK(std::count_if(expected.begin(), expected.end(), [&](const auto& pr) {
+          const auto large = [&](long key) {
+            for (std::size_t i = 0; i < pb.size(); ++i)
+              if (pb.key[i] == key) return pb.r[i] > r_small;
+            return false;
+          };
+          return large(pr.first) || large(pr.second);
+        }) > 0);
+}
+
+TEST_CASE("one size of pebble: one cell size", "[unit][neighbors]") {
+  dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
+  for (int k = 0; k < 200; ++k)
+    s.add_sphere(Vec3(0.01 * (k % 10), 0.01 * ((k / 10) % 10), 0.01 * (k / 100)), 0.004);
+  s.state.skin = 0.001;
+  s.start();
+  CHECK(dem::core::pair_search_small_radius(s.state.pebbles, s.state.skin) == s.state.pebbles.r_max);
+}
