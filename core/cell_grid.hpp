@@ -1,5 +1,6 @@
 // Uniform cell grid over the bounding box of a point set, filled by counting sort.
-// Used to find pebble pairs within reach (cell size >= the largest pair reach) and to order bodies
+// Used to find pebble pairs within reach (cells of the small pebbles' reach; larger pebbles search
+// a wider cube of cells, core/pair_list.cpp) and to order bodies
 // spatially for cache locality. The grid is rebuilt from scratch at each neighbour-list rebuild;
 // its size is capped (a stray pebble far away enlarges the cells, never the memory).
 #pragma once
