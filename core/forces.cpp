@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 
-#include "core/errors.hpp"
 #include "core/linear_contact.hpp"
 
 namespace dem::core {
