@@ -93,7 +93,8 @@ void compute_wall_forces(State& s) {
       g.overlap = -t.gap;
       g.rel_vel = point_velocity(bd, b, xc) - wall.surface_velocity(t.point);
       g.kn = linear_kn_wall(law.emod, pb.r[i]);
-      g.c_crit = 2.0 * std::sqrt(bd.mass[b] * g.kn);
+      g.c_crit = law.damp_normal > 0.0 || law.damp_shear > 0.0 ? 2.0 * std::sqrt(bd.mass[b] * g.kn)
+                                                               : 0.0;  // read only with dashpots
       wl.slot_force[e * kMaxWallTouches + k] = linear_contact_force(law, g, s.dt, next[k].h);
       wl.slot_point[e * kMaxWallTouches + k] = xc;
     }

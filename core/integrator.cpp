@@ -96,11 +96,12 @@ void integrate(State& s) {
   }
   // The spheres' orientations in a loop of their own: each is a long chain of dependent
   // operations, and short iterations let the processor overlap several of them.
-  for (std::size_t b = 0; s.track_sphere_orientation && b < bd.n_owned; ++b) {
-    const Vec3& w = bd.w[b];
-    if (bd.tmpl[b] == kSphereTemplate && (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0))
-      bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
-  }
+  if (s.track_sphere_orientation)
+    for (std::size_t b = 0; b < bd.n_owned; ++b) {
+      const Vec3& w = bd.w[b];
+      if (bd.tmpl[b] == kSphereTemplate && (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0))
+        bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
+    }
   if (s.quench)
     for (std::size_t b = 0; b < bd.n_owned; ++b) zero_free_velocities(bd, b);
 }

@@ -85,13 +85,11 @@ TEST_CASE("neighbour list with two size classes equals the brute-force pair set"
   const auto expected = brute_force_pairs(pb, s.state.skin);
   CHECK(listed == expected);
   // Pairs with a large pebble are among them (the wide search found them).
+  std::set<long> large;
+  for (std::size_t i = 0; i < pb.size(); ++i)
+    if (pb.r[i] > r_small) large.insert(pb.key[i]);
   CHECK(std::count_if(expected.begin(), expected.end(), [&](const auto& pr) {
-          const auto large = [&](long key) {
-            for (std::size_t i = 0; i < pb.size(); ++i)
-              if (pb.key[i] == key) return pb.r[i] > r_small;
-            return false;
-          };
-          return large(pr.first) || large(pr.second);
+          return large.count(pr.first) > 0 || large.count(pr.second) > 0;
         }) > 0);
 }
 
