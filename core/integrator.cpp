@@ -6,11 +6,13 @@ namespace dem::core {
 
 namespace {
 
-// PFC local damping of one component (MODELS.md a.5): f - alpha |f| sign(v), sign(0) = 0, as
-// selects (the bits of the product form: a times +-1 or 0 is exact).
+// PFC local damping of one component (MODELS.md a.5): f - alpha |f| sign(v), sign(0) = 0.
+// Branch-free: the sign of a velocity is unpredictable, and a times +-1 or 0 is exact, so this
+// has the bits of choosing f - a, f + a or f.
 inline double damped(double f, double v, double alpha) {
   const double a = alpha * std::fabs(f);
-  return v > 0.0 ? f - a : (v < 0.0 ? f + a : f);
+  const double sign = static_cast<double>((v > 0.0) - (v < 0.0));
+  return f - a * sign;
 }
 
 inline Quat normalised(const Quat& q) {
