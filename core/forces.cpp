@@ -118,10 +118,11 @@ void gather_forces(State& s) {
       t += pl.side1_torque[i];
     }
     // Side 2: the body gets +F and its moment, from its slots in canonical order. Slots of pairs
-    // not touching hold zeros, so they add exact zeros: no branch.
+    // not touching hold zeros, so they add exact zeros: no branch. The slots are scattered: fetch
+    // 32 ahead (about 5 bodies of a dense bed; of 8, 16, 32 and 64 the fastest on W1).
     for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
-      if (k + 8 < static_cast<int>(pl.gather_pair.size()))
-        __builtin_prefetch(&pl.slot[pl.gather_pair[k + 8]]);
+      if (k + 32 < static_cast<int>(pl.gather_pair.size()))
+        __builtin_prefetch(&pl.slot[pl.gather_pair[k + 32]]);
       const PairSlot& sl = pl.slot[pl.gather_pair[k]];
       f += sl.force;
       t += sl.torque;

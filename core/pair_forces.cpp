@@ -57,6 +57,7 @@ void compute_pair_forces(State& s) {
   const PairStiffness* stiffness = pl.stiffness.data();
   if (pl.stiffness.size() != pl.size())
     throw InvariantError("pair forces: the pair constants were not formed at the last rebuild");
+  const int n_pairs = static_cast<int>(pl.size());
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = px[i];
     const double ri = pr[i];
@@ -67,6 +68,8 @@ void compute_pair_forces(State& s) {
     Vec3 f_side1 = Vec3::Zero(), t_side1 = Vec3::Zero();
     const int p_end = first[i + 1];
     for (int p = first[i]; p < p_end; ++p) {
+      // The partners are scattered: fetch the position 16 pairs ahead.
+      if (p + 16 < n_pairs) __builtin_prefetch(&px[partner[p + 16]]);
       const int j = partner[p];
       const Vec3 d = px[j] - xi;
       const double rj = pr[j];
