@@ -246,9 +246,13 @@ bool ends_run(const io::StageConfig& stage, const std::string& end_reason) {
 }
 
 // Rank 0 (even with --quiet): where the checkpoint is and how to continue.
+// The job's end before the case's (collective): where the checkpoint is, how to continue, and
+// where this job's time went.
 void print_stop(const RunContext& run, const RunOptions& o, const CheckpointControl& checkpoints,
                 const std::string& stage) {
+  const nlohmann::json timers = timer_table(run.timers, run.collectives);
   if (run.collectives.rank() != 0) return;
+  if (run.verbose) print_timers(timers);
   const io::CheckpointWritten& w = checkpoints.last_written();
   std::printf("dem: checkpoint written at step %lld (stage '%s') because of %s: %s "
               "(%.1f MB in %.3f s)\n"

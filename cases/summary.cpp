@@ -100,14 +100,7 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
                      {"normal_force", w.normal_force}, {"origin", vec(w.origin)},
                      {"radius", w.radius}});
   j["walls"] = walls;
-  json table = json::object();
-  for (int k = 0; k < static_cast<int>(core::Stage::kCount); ++k) {
-    const double t = timers.seconds[k];
-    const double sum_t = static_cast<double>(col.sum(static_cast<std::int64_t>(t * 1e9))) * 1e-9;
-    table[std::string(core::stage_name(static_cast<core::Stage>(k)))] = {
-        {"min", col.min(t)}, {"avg", sum_t / col.size()}, {"max", col.max(t)}};
-  }
-  j["timers"] = table;
+  j["timers"] = timer_table(timers, col);
   j["halo"] = {{"bytes_sent", col.sum(halo.bytes_sent)},
                {"messages_sent", col.sum(halo.messages_sent)},
                {"rebalances", halo.rebalances},
@@ -141,11 +134,26 @@ json templates_json(const std::vector<TemplateReport>& templates) {
   return out;
 }
 
-void print_timer_table(const json& summary) {
+json timer_table(const core::StageTimers& timers, core::Collectives& col) {
+  json table = json::object();
+  for (int k = 0; k < static_cast<int>(core::Stage::kCount); ++k) {
+    const double t = timers.seconds[k];
+    const double sum_t = static_cast<double>(col.sum(static_cast<std::int64_t>(t * 1e9))) * 1e-9;
+    table[std::string(core::stage_name(static_cast<core::Stage>(k)))] = {
+        {"min", col.min(t)}, {"avg", sum_t / col.size()}, {"max", col.max(t)}};
+  }
+  return table;
+}
+
+void print_timers(const json& table) {
   std::printf("%-14s %10s %10s %10s\n", "stage", "min s", "avg s", "max s");
-  for (const auto& [name, t] : summary["timers"].items())
+  for (const auto& [name, t] : table.items())
     std::printf("%-14s %10.3f %10.3f %10.3f\n", name.c_str(), t["min"].get<double>(),
                 t["avg"].get<double>(), t["max"].get<double>());
+}
+
+void print_timer_table(const json& summary) {
+  print_timers(summary["timers"]);
   std::printf("state_hash %s  steps %lld  wall %.2f s\n",
               summary["state_hash"].get<std::string>().c_str(),
               static_cast<long long>(summary["steps"].get<std::int64_t>()),

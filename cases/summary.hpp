@@ -18,6 +18,9 @@ nlohmann::json make_summary(const io::CaseConfig& config, const core::State& sta
                             double wall_seconds, std::int64_t peak_rss_kb,
                             const core::HaloStats& halo);
 void print_timer_table(const nlohmann::json& summary);
+// Per-stage seconds of this job, min/avg/max over ranks (collective), and their printout.
+nlohmann::json timer_table(const core::StageTimers& timers, core::Collectives& collectives);
+void print_timers(const nlohmann::json& table);
 // The [[templates]] of the case: pebbles, volumes (mass, union, mesh), fit, inertia (unit density).
 nlohmann::json templates_json(const std::vector<TemplateReport>& templates);
 
