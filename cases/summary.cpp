@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "dem_version.hpp"
+
 namespace dem::cases {
 
 using nlohmann::json;
@@ -55,6 +57,7 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
                   const core::HaloStats& halo) {
   json j;
   j["case"] = c.name;
+  j["code_version"] = DEM_CODE_VERSION;
   j["ranks"] = col.size();
   j["steps"] = s.step;
   j["time"] = s.time;

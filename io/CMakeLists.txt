@@ -5,11 +5,13 @@ add_library(dem_io STATIC ${DEM_IO_SOURCES})
 target_include_directories(dem_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(dem_io PUBLIC dem_core dem_parallel ${HDF5_C_LIBRARIES}
                       ZLIB::ZLIB tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
-# The code version recorded in checkpoints: the project version and the commit it was built from.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
-                OUTPUT_VARIABLE DEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DEM_GIT_COMMIT)
-  set(DEM_GIT_COMMIT "unknown commit")
-endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_writer.cpp PROPERTIES
-  COMPILE_DEFINITIONS "DEM_CODE_VERSION=\"${PROJECT_VERSION} (${DEM_GIT_COMMIT})\"")
+# The code version recorded in checkpoints and summaries: the project version and the commit it
+# was built from, renewed at every build (cmake/write_version.cmake).
+set(DEM_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/dem_version.hpp)
+add_custom_target(dem_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${DEM_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${DEM_VERSION_HEADER}
+  COMMENT "dem version header")
+add_dependencies(dem_io dem_version)
+target_include_directories(dem_io PUBLIC ${CMAKE_BINARY_DIR}/generated)

@@ -12,15 +12,12 @@
 #include <type_traits>
 #include <utility>
 
+#include "dem_version.hpp"
 #include "io/checkpoint.hpp"
 #include "io/checkpoint_records.hpp"
 #include "io/hdf5_util.hpp"
 #include "parallel/body_record.hpp"
 #include "parallel/record_exchange.hpp"
-
-#ifndef DEM_CODE_VERSION
-#define DEM_CODE_VERSION "unknown"
-#endif
 
 namespace dem::io {
 

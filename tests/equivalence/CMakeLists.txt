@@ -52,12 +52,15 @@ set_tests_properties(equivalence_signals_and_walltime PROPERTIES
 
 # A checkpoint's content does not depend on the rank count that wrote it: the bonded sheet
 # stopped at step 2500 on 1 and on 3 ranks gives the same datasets bit for bit. The stopped job
-# prints how to continue and its own timer table (over the 3 ranks).
+# prints how to continue and its own timer table (over the 3 ranks). The checkpoint names the
+# code that wrote it (check_code_version.py).
 add_test(NAME equivalence_checkpoint_file_np1_vs_np3
          COMMAND bash -c "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; \
 for np in 1 3; do mpirun --oversubscribe -np $np $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml \
 --out $w/np$np --stop-at-step 2500 > $w/np$np.log; done; \
 grep -q 'restart latest' $w/np3.log; grep -Eq '^bond_forces +[0-9.]+ +[0-9.]+ +[0-9.]+$' $w/np3.log; \
+/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_code_version.py $w/np1/checkpoints/checkpoint_000000002500.h5 \
+${CMAKE_BINARY_DIR}/generated/dem_version.hpp ${PROJECT_SOURCE_DIR}; \
 /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_checkpoints.py \
 $w/np1/checkpoints/checkpoint_000000002500.h5 $w/np3/checkpoints/checkpoint_000000002500.h5")
 set_tests_properties(equivalence_checkpoint_file_np1_vs_np3 PROPERTIES
