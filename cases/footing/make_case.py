@@ -455,10 +455,12 @@ for _factor, _sets in ((1.5, [(1, "clumps")]),
 # until the settlement passes B/10 (15.2 mm). The d34 N = 0 bed is the N = 1 bed without the sheet.
 CASES.append(dict(next(c for c in CASES if c["name"] == "footing_quarter_n1_clumps_d34"),
                   name="footing_quarter_n0_clumps_d34", grids=0))
-for _size in ("d45", "d34"):
-    for _grids in (0, 1):
-        CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_{_size}"),
-                          name=f"footing_quarter_n{_grids}_clumps_{_size}_ml",
+# The rest of the d45 set (N = 2, 3 with clumps, N = 0..3 with spheres) loaded the same way.
+for _size, _sets in (("d45", [(g, pt) for g in range(4) for pt in ("clumps", "spheres")]),
+                     ("d34", [(0, "clumps"), (1, "clumps")])):
+    for _grids, _particles in _sets:
+        CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_{_particles}_{_size}"),
+                          name=f"footing_quarter_n{_grids}_{_particles}_{_size}_ml",
                           **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)],
                                  hold_rest=(1e-5, 0.1), limit_total=True)))
 
