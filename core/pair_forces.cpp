@@ -38,8 +38,6 @@ void compute_pair_forces(State& s) {
   PairList& pl = s.pairs;
   const std::size_t n = pb.size();
   const double dt = s.dt;
-  pl.side1_force.resize(n);
-  pl.side1_torque.resize(n);
   // Raw pointers in locals: the stores to `touching` (unsigned char, which may alias anything)
   // would otherwise make the compiler reload every vector's data pointer after each of them.
   const Vec3* px = pb.x.data();
@@ -57,8 +55,10 @@ void compute_pair_forces(State& s) {
   const PairStiffness* stiffness = pl.stiffness.data();
   if (pl.stiffness.size() != pl.size())
     throw InvariantError("pair forces: the pair constants were not formed at the last rebuild");
+  if (pl.side1_force.size() != n || pl.side1_torque.size() != n)
+    throw InvariantError("pair forces: the pebbles changed since the pair list was built");
   const int n_pairs = static_cast<int>(pl.size());
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const int i : pl.side1_pebbles) {
     const Vec3 xi = px[i];
     const double ri = pr[i];
     const int bi = pbody[i];

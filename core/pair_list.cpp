@@ -117,6 +117,11 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
   for (std::size_t i = 0; i < n; ++i)
     std::sort(pairs.partner.begin() + pairs.first[i], pairs.partner.begin() + pairs.first[i + 1],
               [&](int a, int b) { return pb.key[a] < pb.key[b]; });
+  pairs.side1_pebbles.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (pairs.first[i] < pairs.first[i + 1]) pairs.side1_pebbles.push_back(static_cast<int>(i));
+  pairs.side1_force.assign(n, Vec3::Zero());
+  pairs.side1_torque.assign(n, Vec3::Zero());
   pairs.history.assign(pairs.partner.size(), ContactHistory{});
   pairs.touching.assign(pairs.partner.size(), 0);
   pairs.slot.assign(pairs.partner.size(), PairSlot{Vec3::Zero(), Vec3::Zero()});

@@ -67,7 +67,10 @@ struct PairList {
   std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
   // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
   // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
+  // Zero at the rebuild; pass 1 renews only the pebbles with pairs (side1_pebbles): clump
+  // pebbles inside their clump have none.
   std::vector<Vec3> side1_force, side1_torque;
+  std::vector<int> side1_pebbles;  // pebbles that are side 1 of at least one pair, ascending
   std::vector<int> gather_first;  // per owned body: [gather_first[b], gather_first[b+1])
   std::vector<int> gather_pair;   // pairs in which the body is side 2, canonical order
   std::vector<int> key_order;     // pebble indices sorted by key
