@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "core/counter_rng.hpp"
+#include "core/errors.hpp"
+#include "core/forces.hpp"
 #include "core/pair_list.hpp"
 #include "support/scenario.hpp"
 
@@ -100,4 +102,41 @@ TEST_CASE("one size of pebble: one cell size", "[unit][neighbors]") {
   s.state.skin = 0.001;
   s.start();
   CHECK(dem::core::pair_search_small_radius(s.state.pebbles, s.state.skin) == s.state.pebbles.r_max);
+}
+
+TEST_CASE("pass 1 renews only the pebbles with pairs; the others' side-1 sums stay zero",
+          "[unit][neighbors]") {
+  using dem::core::Vec3;
+  dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
+  s.state.gravity = Vec3::Zero();
+  // Two rods of three pebbles along x, end to end: only the end pebbles (0.02 and 0.03) meet.
+  dem::core::ClumpTemplate rod;
+  rod.name = "rod";
+  rod.pebble_pos = {Vec3(-0.02, 0, 0), Vec3(0, 0, 0), Vec3(0.02, 0, 0)};
+  rod.pebble_radius = {0.01, 0.01, 0.01};
+  rod.volume = 3.0 * 4.18879e-6;
+  rod.inertia = Vec3(2.0e-9, 1.0e-8, 1.0e-8);
+  rod.bounding_radius = 0.03;
+  const int t = s.add_template(rod);
+  s.add_clump(t, Vec3(0, 0, 0), 1.0);
+  s.add_clump(t, Vec3(0.05, 0, 0), 1.0, dem::core::Quat::Identity(), Vec3(-0.01, 0, 0));
+  s.start();
+  s.step(5);
+  const auto& pl = s.state.pairs;
+  const auto& pb = s.state.pebbles;
+  REQUIRE(pl.size() == 1);
+  REQUIRE(pl.side1_pebbles.size() == 1);
+  const int i = pl.side1_pebbles[0];
+  CHECK(pl.first[i + 1] - pl.first[i] == 1);
+  CHECK(pl.touching[0] == 1);
+  for (std::size_t k = 0; k < pb.size(); ++k) {
+    if (static_cast<int>(k) == i) continue;
+    CHECK(pl.side1_force[k] == Vec3::Zero());
+    CHECK(pl.side1_torque[k] == Vec3::Zero());
+  }
+  CHECK(pl.side1_force[i] == -pl.slot[0].force);  // the one pair's force, on side 1
+  CHECK(pl.side1_force[i].norm() > 0.0);
+  // Pebbles changed without a rebuild: pass 1 refuses the list.
+  s.state.pairs.side1_force.pop_back();
+  CHECK_THROWS_AS(dem::core::compute_pair_forces(s.state), dem::core::InvariantError);
 }
