@@ -104,7 +104,7 @@ TEST_CASE("one size of pebble: one cell size", "[unit][neighbors]") {
   CHECK(dem::core::pair_search_small_radius(s.state.pebbles, s.state.skin) == s.state.pebbles.r_max);
 }
 
-TEST_CASE("pass 1 renews only the pebbles with pairs; the others' side-1 sums stay zero",
+TEST_CASE("pass 1 renews only the pebbles with pairs, the others' side-1 sums stay zero",
           "[unit][neighbors]") {
   using dem::core::Vec3;
   dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
