@@ -41,7 +41,7 @@ TEST_CASE("a quenched step moves each body by F dt^2 / m and leaves it at rest",
   for (const Vec3& v : s.state.bodies.v) CHECK(v.norm() == 0.0);
 }
 
-TEST_CASE("quenched overlaps relax to zero with no kinetic energy; unquenched ones fly apart",
+TEST_CASE("quenched overlaps relax to zero with no kinetic energy, unquenched ones fly apart",
           "[unit][quench]") {
   const double r = 0.01, overlap = 1e-4;
   Scenario q = overlapping_pair(r, overlap, true);
