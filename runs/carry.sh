@@ -1,18 +1,20 @@
 #!/bin/bash
 # Carries production runs across sessions whose machines start empty (runs/README.md).
 #   runs/carry.sh save NAME RUN_DIR     RUN_DIR's newest complete checkpoint -> runs/carried/NAME.h5.xz
-#   runs/carry.sh resume NAME RUN_DIR [DEM]   unpacks it into RUN_DIR/checkpoints and continues the
-#                                       run in the background (log RUN_DIR.log), as runs/runs.tsv says
+#                                       (and its series.csv -> NAME.series.csv.xz)
+#   runs/carry.sh resume NAME RUN_DIR [DEM]   unpacks them into RUN_DIR and continues the run in the
+#                                       background (log RUN_DIR.log), as runs/runs.tsv says
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(dirname "$here")"
-usage() { sed -n 2,5p "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n 2,6p "${BASH_SOURCE[0]}" >&2; exit 2; }
 [ $# -ge 3 ] || usage
 action=$1 name=$2 run_dir=$3 dem=${4:-$root/build/dem}
 line=$(awk -F'\t' -v n="$name" '$1 == n' "$here/runs.tsv")
 [ -n "$line" ] || { echo "carry.sh: no run '$name' in $here/runs.tsv" >&2; exit 2; }
 IFS=$'\t' read -r _ ranks config extra <<< "$line"
 packed="$here/carried/$name.h5.xz"
+series="$here/carried/$name.series.csv.xz"  # the run's series to the checkpoint (the restart trims it)
 case "$action" in
   save)
     latest="$run_dir/checkpoints/latest"
@@ -21,6 +23,7 @@ case "$action" in
     [ -s "$file" ] || { echo "carry.sh: $file (named by $latest) is missing" >&2; exit 1; }
     mkdir -p "$here/carried"
     xz -T2 -6 -c "$file" > "$packed.part" && mv "$packed.part" "$packed"
+    [ -s "$run_dir/series.csv" ] && xz -T2 -6 -c "$run_dir/series.csv" > "$series.part" && mv "$series.part" "$series"
     echo "carry.sh: $file -> $packed ($(du -h "$packed" | cut -f1)); $("$dem" info "$file" | sed -n 4p | sed 's/^ *//')" ;;
   resume)
     [ -s "$packed" ] || { echo "carry.sh: $packed is missing" >&2; exit 1; }
@@ -31,6 +34,7 @@ case "$action" in
     step=$("$dem" info "$file" | sed -n 4p | awk '{print $2}' | tr -d ,)
     target="$run_dir/checkpoints/checkpoint_$(printf %012d "$step").h5"
     mv "$file" "$target"
+    [ -s "$series" ] && xz -dc "$series" > "$run_dir/series.csv"
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=true
     eval "extra_args=($extra)"
     cd "$root"
