@@ -8,7 +8,7 @@ namespace dem::cases {
 namespace {
 
 void add_contact(ContactRecords& out, const core::Vec3& end1, const core::Vec3& end2,
-                 const core::ContactHistory& h, const core::Vec3& force, const core::Vec3& point,
+                 const core::ContactForces& h, const core::Vec3& force, const core::Vec3& point,
                  int wall) {
   append(out.ends, end1);
   append(out.ends, end2);

@@ -17,9 +17,14 @@
 
 namespace dem::core {
 
-struct ContactHistory {
+// What the law carries from one step to the next (32 B: the pair list keeps the flags apart).
+struct ContactForces {
   Vec3 fs = Vec3::Zero();  // linear shear force (on piece 2)
   double fn = 0.0;         // linear normal force, compression positive
+};
+
+// The forces with their state: a wall touch, a checkpoint or migration record.
+struct ContactHistory : ContactForces {
   unsigned char flags = 0; // kTouching | kSlipping
   static constexpr unsigned char kTouching = 1;
   static constexpr unsigned char kSlipping = 2;
@@ -40,9 +45,10 @@ inline double linear_kn_pair(double emod, double r1, double r2) {
 }
 inline double linear_kn_wall(double emod, double r) { return std::numbers::pi * emod * r; }
 
-// Returns the total force on piece 2 and updates h. dt is the current time step.
-[[gnu::always_inline]] inline Vec3 linear_contact_force(const ContactLaw& law, const ContactGeometry& g, double dt,
-                                 ContactHistory& h) {
+// Returns the total force on piece 2, updates h and sets `slipping`. dt is the current time step.
+[[gnu::always_inline]] inline Vec3 linear_contact_force(const ContactLaw& law,
+                                                        const ContactGeometry& g, double dt,
+                                                        ContactForces& h, bool& slipping) {
   const Vec3& n = g.normal;
   const double un = g.rel_vel.dot(n);
   const Vec3 us = g.rel_vel - un * n;
@@ -67,14 +73,13 @@ inline double linear_kn_wall(double emod, double r) { return std::numbers::pi * 
   fs -= ks * dt * us;
   const double fs_max = law.friction * fn;
   const double fs2 = fs.squaredNorm();
-  bool slipping = false;
+  slipping = false;
   if (fs2 > fs_max * fs_max) {
     fs *= fs_max / std::sqrt(fs2);
     slipping = true;
   }
   h.fn = fn;
   h.fs = fs;
-  h.flags = ContactHistory::kTouching | (slipping ? ContactHistory::kSlipping : 0);
 
   Vec3 force = fn * n + fs;
   if (law.damp_normal > 0.0 || law.damp_shear > 0.0) {
@@ -88,6 +93,16 @@ inline double linear_kn_wall(double emod, double r) { return std::numbers::pi * 
     if (law.damp_shear > 0.0 && !((law.dashpot_mode & 2) && slipping))
       force -= (law.damp_shear * c_crit * law.sqrt_inv_kratio) * us;
   }
+  return force;
+}
+
+// The same, with the flags kept in the history (wall touches, tests).
+[[gnu::always_inline]] inline Vec3 linear_contact_force(const ContactLaw& law,
+                                                        const ContactGeometry& g, double dt,
+                                                        ContactHistory& h) {
+  bool slipping;
+  const Vec3 force = linear_contact_force(law, g, dt, h, slipping);
+  h.flags = ContactHistory::kTouching | (slipping ? ContactHistory::kSlipping : 0);
   return force;
 }
 

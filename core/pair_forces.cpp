@@ -49,7 +49,7 @@ void compute_pair_forces(State& s) {
   const Vec3* bw = bd.w.data();
   const int* first = pl.first.data();
   const int* partner = pl.partner.data();
-  ContactHistory* history = pl.history.data();
+  ContactForces* history = pl.history.data();
   unsigned char* touching = pl.touching.data();
   PairSlot* slot = pl.slot.data();
   const PairStiffness* stiffness = pl.stiffness.data();
@@ -78,7 +78,7 @@ void compute_pair_forces(State& s) {
       if (dist2 >= rsum * rsum) {
         if (touching[p]) {  // separation: history ends, the slot adds nothing from now on
           touching[p] = 0;
-          history[p] = ContactHistory{};
+          history[p] = ContactForces{};
           slot[p] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
@@ -101,9 +101,10 @@ void compute_pair_forces(State& s) {
       g.rel_vel = (bv[bj] + bw[bj].cross(lever2)) - (v1 + w1.cross(lever1));
       g.kn = stiffness[p].kn;
       g.c_crit = stiffness[p].c_crit;
-      const Vec3 force = linear_contact_force(law, g, dt, history[p]);
+      bool slipping;
+      const Vec3 force = linear_contact_force(law, g, dt, history[p], slipping);
       slot[p] = {force, lever2.cross(force)};
-      touching[p] = 1;
+      touching[p] = ContactHistory::kTouching | (slipping ? ContactHistory::kSlipping : 0);
       f_side1 -= force;
       t_side1 -= lever1.cross(force);
     }

@@ -122,7 +122,7 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
     if (pairs.first[i] < pairs.first[i + 1]) pairs.side1_pebbles.push_back(static_cast<int>(i));
   pairs.side1_force.assign(n, Vec3::Zero());
   pairs.side1_torque.assign(n, Vec3::Zero());
-  pairs.history.assign(pairs.partner.size(), ContactHistory{});
+  pairs.history.assign(pairs.partner.size(), ContactForces{});
   pairs.touching.assign(pairs.partner.size(), 0);
   pairs.slot.assign(pairs.partner.size(), PairSlot{Vec3::Zero(), Vec3::Zero()});
   pairs.key_order.resize(n);
@@ -136,7 +136,7 @@ std::vector<KeyedHistory> save_histories(const PairList& pairs, const PebbleStor
   for (const int i : pairs.key_order)  // key order of i, partners sorted: output is sorted
     for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p)
       if (pairs.touching[p])
-        saved.push_back({pb.key[i], pb.key[pairs.partner[p]], pairs.history[p]});
+        saved.push_back({pb.key[i], pb.key[pairs.partner[p]], pairs.full_history(p)});
   return saved;
 }
 
@@ -151,8 +151,9 @@ void restore_histories(PairList& pairs, const PebbleStore& pb,
       const std::int64_t kj = pb.key[pairs.partner[p]];
       while (s < saved.size() && saved[s].key1 == ki && saved[s].key2 < kj) ++s;
       if (s < saved.size() && saved[s].key1 == ki && saved[s].key2 == kj) {
-        pairs.history[p] = saved[s++].h;
-        pairs.touching[p] = 1;
+        const ContactHistory& h = saved[s++].h;
+        pairs.history[p] = h;
+        pairs.touching[p] = h.flags | ContactHistory::kTouching;
       }
     }
   }

@@ -61,8 +61,10 @@ struct PairStiffness {
 struct PairList {
   std::vector<int> first;     // pairs of pebble i: [first[i], first[i+1])
   std::vector<int> partner;   // pebble j of each pair
-  std::vector<ContactHistory> history;
-  std::vector<unsigned char> touching;  // 1 where the slot holds this step's force
+  std::vector<ContactForces> history;
+  // 0, or where the slot holds this step's force the contact's flags: ContactHistory::kTouching,
+  // with kSlipping while it slides. Apart from the forces, so that a history takes 32 B.
+  std::vector<unsigned char> touching;
   std::vector<PairSlot> slot;
   std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
   // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
@@ -76,6 +78,8 @@ struct PairList {
   std::vector<int> key_order;     // pebble indices sorted by key
 
   std::size_t size() const { return partner.size(); }
+  // Pair p's history with its flags, as checkpoints and migration carry it.
+  ContactHistory full_history(std::size_t p) const { return {{history[p]}, touching[p]}; }
 };
 
 // Radius below which (inclusive) pebbles are searched on cells of 2 r_small + skin; larger ones

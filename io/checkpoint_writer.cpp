@@ -163,7 +163,7 @@ class ContactSource : public PairSource<ContactRecord> {
       for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
         if (pl.touching[p])
           f(pb.key[i] >> 16, [&] {
-            return to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]], pl.history[p]});
+            return to_record(core::KeyedHistory{pb.key[i], pb.key[pl.partner[p]], pl.full_history(p)});
           });
     }
   }

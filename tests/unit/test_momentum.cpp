@@ -112,9 +112,9 @@ TEST_CASE("a free cloud of frictional damped spheres conserves linear and angula
   double worst_p = 0.0, worst_l = 0.0;
   for (int n = 1; n <= n_steps; ++n) {
     s.step();
-    for (const auto& h : s.state.pairs.history) {
-      if (h.flags & dem::core::ContactHistory::kTouching) ++contact_steps;
-      if (h.flags & dem::core::ContactHistory::kSlipping) ++slipping_steps;
+    for (const unsigned char flags : s.state.pairs.touching) {
+      if (flags & dem::core::ContactHistory::kTouching) ++contact_steps;
+      if (flags & dem::core::ContactHistory::kSlipping) ++slipping_steps;
     }
     const Totals t = totals(s.state);
     const double allowed = 1e-12 * std::max(1.0, n / 1e4);

@@ -128,7 +128,7 @@ TEST_CASE("pass 1 renews only the pebbles with pairs, the others' side-1 sums st
   REQUIRE(pl.side1_pebbles.size() == 1);
   const int i = pl.side1_pebbles[0];
   CHECK(pl.first[i + 1] - pl.first[i] == 1);
-  CHECK(pl.touching[0] == 1);
+  CHECK(pl.touching[0] != 0);
   for (std::size_t k = 0; k < pb.size(); ++k) {
     if (static_cast<int>(k) == i) continue;
     CHECK(pl.side1_force[k] == Vec3::Zero());

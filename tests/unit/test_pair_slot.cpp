@@ -31,7 +31,7 @@ TEST_CASE("pair slot: side 2's moment about its own centre, at the middle of the
   const auto& st = s.state;
   const auto& pl = st.pairs;
   REQUIRE(pl.size() == 1);
-  REQUIRE(pl.touching[0] == 1);
+  REQUIRE(pl.touching[0] != 0);
   const int i = 0, j = pl.partner[0];  // side 1 has the lower key (body gid)
   const auto& pb = st.pebbles;
   // The positions pass 1 used are still the pebbles' (bodies moved since, pebbles did not).
