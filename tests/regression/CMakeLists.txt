@@ -70,3 +70,9 @@ set_tests_properties(regression_calibrate_search PROPERTIES LABELS regression TI
 add_test(NAME regression_bed_profile
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bed_profile.py)
 set_tests_properties(regression_bed_profile PROPERTIES LABELS regression TIMEOUT 120)
+
+# Terzaghi's square-footing capacity (cases/footing/bearing_capacity.py), which the footing report
+# compares the ladders with: N_q and N_gamma against the textbook tables, bad inputs refused.
+add_test(NAME regression_bearing_capacity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bearing_capacity.py)
+set_tests_properties(regression_bearing_capacity PROPERTIES LABELS regression TIMEOUT 60)
