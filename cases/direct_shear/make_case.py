@@ -85,7 +85,8 @@ def servo_stage(name, comment, stresses, boxes, area, L, extra, max_time, stop_r
     return "\n".join(out) + "\n"
 
 
-def config(kind, clumps):
+def config(kind, clumps, half_rate=False):
+    """half_rate: the shear at half the velocity (the rate check, REPORT.md), same up to the shear."""
     mini = kind == "mini"
     scale = 0.5 if mini else 1.0
     B = L = 0.3048 * scale
@@ -97,11 +98,12 @@ def config(kind, clumps):
     shear_mm = 20.0 if mini else 40.0
     # m/s (the laboratory: 0.1 mm/s). REPORT.md: phi_peak stops changing at 0.025 m/s; the mini
     # regression case shears 4x faster, which its checks allow.
-    velocity = 0.1 if mini else 0.025
+    velocity = (0.1 if mini else 0.025) * (0.5 if half_rate else 1.0)
     ramp = 0.002 / velocity   # 1 mm of slide
     prefix = "mini" if mini else "full"
     box_meshes(prefix, B, L, H, top, flange)
-    name = f"direct_shear_{kind}_{'clumps' if clumps else 'spheres'}"
+    stem = f"{kind}_{'clumps' if clumps else 'spheres'}{'_half_rate' if half_rate else ''}"
+    name = f"direct_shear_{stem}"
     boxes = [int(s) for s in STRESSES_KPA]
     text = [f"""# Direct shear test ({kind}, {'clumps' if clumps else 'spheres'}): the paper's section 2.2 (Figs 5-8, Table 1). Written by
 # make_case.py (edit that, not this file). Three specimens side by side, one per normal stress
@@ -199,7 +201,7 @@ series_interval = {100 if not mini else 50}
 snapshot_interval = 0
 progress_seconds = 20
 """)
-    with open(f"{HERE}/{kind}_{'clumps' if clumps else 'spheres'}.toml", "w") as f:
+    with open(f"{HERE}/{stem}.toml", "w") as f:
         f.write("".join(text))
 
 
@@ -207,3 +209,5 @@ if __name__ == "__main__":
     for kind in ("mini", "full"):
         for clumps in (False, True):
             config(kind, clumps)
+    for clumps in (False, True):  # the full-size rate check: 0.0125 against 0.025 m/s
+        config("full", clumps, half_rate=True)
