@@ -67,6 +67,7 @@ struct PairList {
   std::vector<unsigned char> touching;
   std::vector<PairSlot> slot;
   std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
+  std::vector<int> partner_body;         // body of each pair's partner, from the last rebuild
   // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
   // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
   // Zero at the rebuild; pass 1 renews only the pebbles with pairs (side1_pebbles): clump
