@@ -165,7 +165,7 @@ name = "limestone"
 density = 2650.0         # kg/m^3 (not in the paper; MODELS.md g.2)
 emod = 318e6             # Pa, E* (paper, calibrated)
 kratio = 1.5             # paper
-friction = {p["friction"]:g}           # paper (clumps)
+friction = {p["friction"]:g}           # {"paper (clumps)" if p["friction"] == 0.32 else "fitted on our clumps (cases/calibration/REPORT.md)"}
 local_damping = 0.7
 
 [[materials]]
@@ -463,6 +463,14 @@ for _size, _sets in (("d45", [(g, pt) for g in range(4) for pt in ("clumps", "sp
                           name=f"footing_quarter_n{_grids}_{_particles}_{_size}_ml",
                           **dict(LADDER, ladder_kPa=[20.0 * k for k in range(1, 31)],
                                  hold_rest=(1e-5, 0.1), limit_total=True)))
+
+# The d45 ladders with the friction fitted on our clumps to the paper's phi_peak = 53 deg (mini
+# direct shear, cases/calibration/REPORT.md: mu = 0.488 against the paper's 0.32; E* kept, as it
+# sets the stiffness and time step, not the strength): is the soil's strength what keeps the d45
+# footing below the paper's capacity?
+for _grids in (0, 1):
+    CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_d45_ml"),
+                      name=f"footing_quarter_n{_grids}_clumps_d45_ml_mu049", friction=0.488))
 
 if __name__ == "__main__":
     for case in CASES:
