@@ -173,7 +173,7 @@ void rebuild_lists(State& s, Halo& halo, double list_skin) {
   build_bond_list(s.bonds, s.pebbles, s.pairs, s.bodies.n_owned, s.bond_models, s.faults);
   build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, list_skin);
   restore_histories(s.pairs, s.pebbles, s.carried_histories);
-  update_pair_stiffness(s);
+  update_pair_constants(s);
   restore_wall_histories(s.wall_contacts, s.pebbles, std::move(s.carried_wall_histories));
   s.carried_histories.clear();
   s.carried_wall_histories.clear();

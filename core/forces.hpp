@@ -6,8 +6,9 @@
 
 namespace dem::core {
 
-// The per-pair contact constants (PairStiffness) of the pair list just built.
-void update_pair_stiffness(State& state);
+// The per-pair constants of the pair list just built: stiffness and dashpot coefficient
+// (PairStiffness), the partner's body and R1 + R2.
+void update_pair_constants(State& state);
 // Pass 1: every pebble pair of the list; a touching pair writes its force and contact point.
 void compute_pair_forces(State& state);
 // Pass 1 for walls: every (owned pebble, wall) entry; matches touches to their histories.

@@ -1,7 +1,7 @@
 // Pass 1 for pebble pairs (DESIGN.md "One time step"): the linear contact law
 // (core/linear_contact.hpp, MODELS.md a.1-a.4) on every touching pair of the Verlet list, into
 // the pair's slot; side 1's sums pebble by pebble in CSR order. The per-pair constants come from
-// the rebuild (update_pair_stiffness).
+// the rebuild (update_pair_constants).
 #include <cmath>
 #include <numbers>
 
@@ -11,11 +11,12 @@
 
 namespace dem::core {
 
-void update_pair_stiffness(State& s) {
+void update_pair_constants(State& s) {
   const PebbleStore& pb = s.pebbles;
   PairList& pl = s.pairs;
   pl.stiffness.resize(pl.size());
   pl.partner_body.resize(pl.size());
+  pl.radius_sum.resize(pl.size());
   for (std::size_t i = 0; i < pb.size(); ++i) {
     const double ri = pb.r[i];
     const double m1 = s.bodies.mass[pb.body[i]];
@@ -23,6 +24,7 @@ void update_pair_stiffness(State& s) {
       const int j = pl.partner[p];
       const double rj = pb.r[j], rsum = ri + rj;
       pl.partner_body[p] = pb.body[j];
+      pl.radius_sum[p] = rsum;
       const double m2 = s.bodies.mass[pb.body[j]];
       const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
       // kn = pi E* r_min^2 / (R1 + R2) (eqs 1-4) and m_c kn with m_c = m1 m2 / (m1 + m2), from
@@ -56,7 +58,9 @@ void compute_pair_forces(State& s) {
   PairSlot* slot = pl.slot.data();
   const PairStiffness* stiffness = pl.stiffness.data();
   const int* partner_body = pl.partner_body.data();
-  if (pl.stiffness.size() != pl.size() || pl.partner_body.size() != pl.size())
+  const double* radius_sum = pl.radius_sum.data();
+  if (pl.stiffness.size() != pl.size() || pl.partner_body.size() != pl.size() ||
+      pl.radius_sum.size() != pl.size())
     throw InvariantError("pair forces: the pair constants were not formed at the last rebuild");
   if (pl.side1_force.size() != n || pl.side1_torque.size() != n)
     throw InvariantError("pair forces: the pebbles changed since the pair list was built");
@@ -80,8 +84,7 @@ void compute_pair_forces(State& s) {
       }
       const int j = partner[p];
       const Vec3 d = px[j] - xi;
-      const double rj = pr[j];
-      const double rsum = ri + rj;
+      const double rsum = radius_sum[p];  // ri + pr[j], without the random load
       const double dist2 = d.squaredNorm();
       if (dist2 >= rsum * rsum) {
         if (touching[p]) {  // separation: history ends, the slot adds nothing from now on

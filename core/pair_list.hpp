@@ -51,7 +51,7 @@ inline PairContact pair_contact(const Vec3& xi, double ri, const Vec3& xj, doubl
 }
 
 // Contact constants of one pair from radii, masses and E* (eqs 1-4): kn and the dashpots'
-// critical coefficient 2 sqrt(m_c kn). Formed at each rebuild (update_pair_stiffness); every
+// critical coefficient 2 sqrt(m_c kn). Formed at each rebuild (update_pair_constants); every
 // change of radii, masses or laws (stage start, clump replacement, mass scaling) forces one.
 struct PairStiffness {
   double kn;
@@ -68,6 +68,7 @@ struct PairList {
   std::vector<PairSlot> slot;
   std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
   std::vector<int> partner_body;         // body of each pair's partner, from the last rebuild
+  std::vector<double> radius_sum;        // R1 + R2 of each pair, from the last rebuild
   // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
   // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
   // Zero at the rebuild; pass 1 renews only the pebbles with pairs (side1_pebbles): clump
