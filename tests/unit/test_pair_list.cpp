@@ -140,3 +140,37 @@ TEST_CASE("pass 1 renews only the pebbles with pairs, the others' side-1 sums st
   s.state.pairs.side1_force.pop_back();
   CHECK_THROWS_AS(dem::core::compute_pair_forces(s.state), dem::core::InvariantError);
 }
+
+TEST_CASE("the per-pair constants name the partner's body and R1 + R2, renewed at every rebuild",
+          "[unit][neighbors]") {
+  using dem::core::Vec3;
+  dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
+  // A falling cloud of two sizes: pairs come and go, bodies are reordered at the rebuilds.
+  for (int k = 0; k < 120; ++k)
+    s.add_sphere(Vec3(0.011 * (k % 6), 0.011 * ((k / 6) % 5), 0.011 * (k / 30)),
+                 k % 3 == 0 ? 0.006 : 0.004);
+  s.state.skin = 0.002;
+  s.start();
+  auto check_constants = [&] {
+    const auto& pl = s.state.pairs;
+    const auto& pb = s.state.pebbles;
+    REQUIRE(pl.partner_body.size() == pl.size());
+    REQUIRE(pl.radius_sum.size() == pl.size());
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i + 1 < pl.first.size(); ++i)
+      for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
+        const int j = pl.partner[p];
+        if (pl.partner_body[p] != pb.body[j] || pl.radius_sum[p] != pb.r[i] + pb.r[j]) ++wrong;
+      }
+    CHECK(wrong == 0);
+    return pl.size();
+  };
+  CHECK(check_constants() > 0);
+  const long rebuilds_before = s.state.rebuilds;
+  s.step(3000);
+  CHECK(s.state.rebuilds > rebuilds_before);
+  check_constants();
+  // Constants of another list: pass 1 refuses them.
+  s.state.pairs.radius_sum.pop_back();
+  CHECK_THROWS_AS(dem::core::compute_pair_forces(s.state), dem::core::InvariantError);
+}
