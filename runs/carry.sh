@@ -4,10 +4,22 @@
 #                                       (and its series.csv -> NAME.series.csv.xz)
 #   runs/carry.sh resume NAME RUN_DIR [DEM]   unpacks them into RUN_DIR and continues the run in the
 #                                       background (log RUN_DIR.log), as runs/runs.tsv says
+#   runs/carry.sh save-all ROOT | resume-all ROOT [DEM]   the same for every run of runs.tsv,
+#                                       in ROOT/NAME (one without a folder, or without a carried
+#                                       checkpoint, is skipped with a message)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(dirname "$here")"
-usage() { sed -n 2,6p "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n 2,9p "${BASH_SOURCE[0]}" >&2; exit 2; }
+if [ "${1:-}" = save-all ] || [ "${1:-}" = resume-all ]; then
+  [ $# -ge 2 ] || usage
+  for n in $(awk -F'\t' '!/^#/ && NF {print $1}' "$here/runs.tsv"); do
+    if [ "$1" = save-all ] && [ ! -d "$2/$n" ]; then echo "carry.sh: $2/$n is missing: $n skipped" >&2; continue; fi
+    if [ "$1" = resume-all ] && [ ! -s "$here/carried/$n.h5.xz" ]; then echo "carry.sh: nothing carried for $n: skipped" >&2; continue; fi
+    bash "${BASH_SOURCE[0]}" "${1%-all}" "$n" "$2/$n" ${3:+"$3"}
+  done
+  exit 0
+fi
 [ $# -ge 3 ] || usage
 action=$1 name=$2 run_dir=$3 dem=${4:-$root/build/dem}
 line=$(awk -F'\t' -v n="$name" '$1 == n' "$here/runs.tsv")
