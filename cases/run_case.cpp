@@ -325,10 +325,16 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
     run.wall_seconds_before = p.progress.wall_seconds;
     run.jobs = p.progress.jobs + 1;
   }
-  if (run.verbose)
+  const core::CriticalBody critical = core::critical_body(p.state, col);  // collective: every rank
+  if (run.verbose) {
     std::printf("case %s: %lld bodies, %zu walls, %zu stages, dt %.4g s (critical %.4g s), %d rank(s)\n",
                 p.config.name.c_str(), static_cast<long long>(bodies), p.state.walls.size(),
                 p.config.stages.size(), p.state.dt, p.state.dt_critical, col.size());
+    if (critical.gid >= 0)  // why the step is what it is (MODELS.md g.1)
+      std::printf("  the critical step is set by body %lld (%s) in %s\n",
+                  static_cast<long long>(critical.gid), p.config.materials[critical.material].name.c_str(),
+                  critical.rotation ? "rotation" : "translation");
+  }
   if (run.verbose && !p.built.pending.empty()) {
     std::size_t later = 0;
     for (const PendingGroup& g : p.built.pending) later += g.bodies.size();

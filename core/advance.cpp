@@ -76,69 +76,100 @@ double max_pebble_displacement(const State& s) {
 
 }  // namespace
 
-double estimate_critical_dt(const State& s, Collectives& collectives) {
+namespace {
+
+// One body's critical step (MODELS.md g.1): sqrt(m / k_tran) and sqrt(I_min / k_rot), the smaller
+// of the two; `rotation` says which.
+double body_critical_dt(const State& s, std::size_t b, bool& rotation) {
   const BodyStore& bd = s.bodies;
   const PebbleStore& pb = s.pebbles;
   const PairList& pl = s.pairs;
-  double dt = std::numeric_limits<double>::infinity();
-  for (std::size_t b = 0; b < bd.n_owned; ++b) {
-    if (bd.dof[b] == kFixAll) continue;
-    // Sums in the canonical gather order (side-1 pairs, side-2 pairs, walls), so the estimate has
-    // the same bits on any rank count. Shear springs act at lever r (pebble radius); every spring
-    // also at the pebble's offset from the body centre (clumps).
-    double kt = 0.0, kr = 0.0;
-    auto add = [&](int i, double kn, double ks) {
-      const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
-      kt += kn + ks;
-      kr += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
-    };
-    auto add_pair = [&](int i, int j, int own) {
-      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
-      const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
-      add(own, kn, kn * law.inv_kratio);
-    };
-    for (int i = pb.body_first[b]; i < pb.body_first[b + 1]; ++i)
-      for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) add_pair(i, pl.partner[p], i);
-    for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
-      const int p = pl.gather_pair[k];
-      const int j = pl.partner[p];
-      const int i = static_cast<int>(std::upper_bound(pl.first.begin(), pl.first.end(), p) -
-                                     pl.first.begin()) - 1;
-      add_pair(i, j, j);
-    }
-    for (int e = s.wall_contacts.body_first[b]; e < s.wall_contacts.body_first[b + 1]; ++e) {
-      const int i = s.wall_contacts.pebble[e];
-      const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
-      const double kn = linear_kn_wall(law.emod, pb.r[i]);
-      add(i, kn, kn * law.inv_kratio);
-    }
-    // Bonds (MODELS.md g.1): (kn + ks) A in translation; ks J + kn I + (kn + ks) A l_c^2 in
-    // rotation, with l_c the lever arm of the contact point.
-    const BondList& bl = s.bonds;
-    for (int e = bl.body_first[b]; e < bl.body_first[b + 1]; ++e) {
-      const int k = bl.entry[e] >> 1;
-      if (bl.bonds[k].state != BondState::kBonded) continue;
-      const int i = bl.pebble1[k], j = bl.pebble2[k];
-      const Vec3 d = pb.x[j] - pb.x[i];
-      const double dist = d.norm();
-      const Vec3 xc = pb.x[i] + (pb.r[i] + 0.5 * (dist - pb.r[i] - pb.r[j])) / dist * d;
-      const BondSection& sec = bl.section[k];
-      const double k_axial = sec.kn_area + sec.ks_area;
-      kt += k_axial;
-      kr += sec.k_twist + sec.k_bend + k_axial * (xc - bd.x[b]).squaredNorm();
-    }
-    if (kt == 0.0) {  // no neighbour yet: assume one wall-type contact of its own material
-      const int i = pb.body_first[b];
-      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[i]);
-      const double kn = linear_kn_wall(law.emod, pb.r[i]);
-      kt = kn * (1.0 + law.inv_kratio);
-      kr = kn * law.inv_kratio * pb.r[i] * pb.r[i];
-    }
-    const double i_min = bd.inertia[b].minCoeff();
-    dt = std::min(dt, std::sqrt(bd.mass[b] / kt));
-    if (kr > 0.0) dt = std::min(dt, std::sqrt(i_min / kr));
+  // Sums in the canonical gather order (side-1 pairs, side-2 pairs, walls), so the estimate has
+  // the same bits on any rank count. Shear springs act at lever r (pebble radius); every spring
+  // also at the pebble's offset from the body centre (clumps).
+  double kt = 0.0, kr = 0.0;
+  auto add = [&](int i, double kn, double ks) {
+    const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
+    kt += kn + ks;
+    kr += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
+  };
+  auto add_pair = [&](int i, int j, int own) {
+    const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
+    const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
+    add(own, kn, kn * law.inv_kratio);
+  };
+  for (int i = pb.body_first[b]; i < pb.body_first[b + 1]; ++i)
+    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) add_pair(i, pl.partner[p], i);
+  for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
+    const int p = pl.gather_pair[k];
+    const int j = pl.partner[p];
+    const int i = static_cast<int>(std::upper_bound(pl.first.begin(), pl.first.end(), p) -
+                                   pl.first.begin()) - 1;
+    add_pair(i, j, j);
   }
+  for (int e = s.wall_contacts.body_first[b]; e < s.wall_contacts.body_first[b + 1]; ++e) {
+    const int i = s.wall_contacts.pebble[e];
+    const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
+    const double kn = linear_kn_wall(law.emod, pb.r[i]);
+    add(i, kn, kn * law.inv_kratio);
+  }
+  // Bonds (MODELS.md g.1): (kn + ks) A in translation; ks J + kn I + (kn + ks) A l_c^2 in
+  // rotation, with l_c the lever arm of the contact point.
+  const BondList& bl = s.bonds;
+  for (int e = bl.body_first[b]; e < bl.body_first[b + 1]; ++e) {
+    const int k = bl.entry[e] >> 1;
+    if (bl.bonds[k].state != BondState::kBonded) continue;
+    const int i = bl.pebble1[k], j = bl.pebble2[k];
+    const Vec3 d = pb.x[j] - pb.x[i];
+    const double dist = d.norm();
+    const Vec3 xc = pb.x[i] + (pb.r[i] + 0.5 * (dist - pb.r[i] - pb.r[j])) / dist * d;
+    const BondSection& sec = bl.section[k];
+    const double k_axial = sec.kn_area + sec.ks_area;
+    kt += k_axial;
+    kr += sec.k_twist + sec.k_bend + k_axial * (xc - bd.x[b]).squaredNorm();
+  }
+  if (kt == 0.0) {  // no neighbour yet: assume one wall-type contact of its own material
+    const int i = pb.body_first[b];
+    const ContactLaw& law = s.laws.get(pb.material[i], pb.material[i]);
+    const double kn = linear_kn_wall(law.emod, pb.r[i]);
+    kt = kn * (1.0 + law.inv_kratio);
+    kr = kn * law.inv_kratio * pb.r[i] * pb.r[i];
+  }
+  const double dt_tran = std::sqrt(bd.mass[b] / kt);
+  const double dt_rot = kr > 0.0 ? std::sqrt(bd.inertia[b].minCoeff() / kr)
+                                 : std::numeric_limits<double>::infinity();
+  rotation = dt_rot < dt_tran;
+  return std::min(dt_tran, dt_rot);
+}
+
+}  // namespace
+
+double estimate_critical_dt(const State& s, Collectives& collectives) {
+  double dt = std::numeric_limits<double>::infinity();
+  bool rotation;
+  for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
+    if (s.bodies.dof[b] != kFixAll) dt = std::min(dt, body_critical_dt(s, b, rotation));
   return collectives.min(dt);
+}
+
+CriticalBody critical_body(const State& s, Collectives& collectives) {
+  double dt = std::numeric_limits<double>::infinity();
+  CriticalBody mine;
+  for (std::size_t b = 0; b < s.bodies.n_owned; ++b) {
+    if (s.bodies.dof[b] == kFixAll) continue;
+    bool rotation;
+    const double d = body_critical_dt(s, b, rotation);
+    if (d < dt || (d == dt && s.bodies.gid[b] < mine.gid))
+      dt = d, mine = {s.bodies.gid[b], rotation, s.bodies.material[b]};
+  }
+  const double global = collectives.min(dt);
+  // The lowest gid among the bodies at the global minimum, and its kind (gid < 2^53: exact).
+  const double inf = std::numeric_limits<double>::infinity();
+  const double gid = collectives.min(dt == global ? static_cast<double>(mine.gid) : inf);
+  const bool here = dt == global && static_cast<double>(mine.gid) == gid;
+  const double kind = collectives.min(here ? (mine.rotation ? 1.0 : 0.0) + 2.0 * mine.material : inf);
+  if (gid == inf) return {};
+  return {static_cast<std::int64_t>(gid), std::fmod(kind, 2.0) == 1.0, static_cast<int>(kind / 2.0)};
 }
 
 namespace {

@@ -6,6 +6,7 @@
 // (walls added or removed, stage change).
 #pragma once
 #include <array>
+#include <cstdint>
 #include <chrono>
 #include <string_view>
 #include <vector>
@@ -46,5 +47,13 @@ void advance(State& state, Halo& halo, Collectives& collectives, StageTimers& ti
 // Critical time step estimate (MODELS.md g.1, PFC rule) from the current candidate pairs and wall
 // entries: min over bodies of sqrt(m / k_tran) and sqrt(I / k_rot); global (exact min).
 double estimate_critical_dt(const State& state, Collectives& collectives);
+// The body that sets that estimate (the lowest gid among equals), for the user: which body, of
+// which material, and whether by its rotation. gid -1 when no body moves. Collective.
+struct CriticalBody {
+  std::int64_t gid = -1;
+  bool rotation = false;
+  int material = -1;
+};
+CriticalBody critical_body(const State& state, Collectives& collectives);
 
 }  // namespace dem::core
