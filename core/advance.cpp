@@ -163,13 +163,15 @@ CriticalBody critical_body(const State& s, Collectives& collectives) {
       dt = d, mine = {s.bodies.gid[b], rotation, s.bodies.material[b]};
   }
   const double global = collectives.min(dt);
-  // The lowest gid among the bodies at the global minimum, and its kind (gid < 2^53: exact).
+  // The lowest gid among the bodies at the global minimum (gid < 2^53: exact as a double); its
+  // owner, the one rank holding it, gives its material and kind.
   const double inf = std::numeric_limits<double>::infinity();
   const double gid = collectives.min(dt == global ? static_cast<double>(mine.gid) : inf);
+  if (gid == inf || gid < 0.0) return {};
   const bool here = dt == global && static_cast<double>(mine.gid) == gid;
-  const double kind = collectives.min(here ? (mine.rotation ? 1.0 : 0.0) + 2.0 * mine.material : inf);
-  if (gid == inf) return {};
-  return {static_cast<std::int64_t>(gid), std::fmod(kind, 2.0) == 1.0, static_cast<int>(kind / 2.0)};
+  const double material = collectives.min(here ? mine.material : inf);
+  const double rotation = collectives.min(here ? (mine.rotation ? 1.0 : 0.0) : inf);
+  return {static_cast<std::int64_t>(gid), rotation == 1.0, static_cast<int>(material)};
 }
 
 namespace {
