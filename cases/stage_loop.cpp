@@ -16,6 +16,7 @@
 #include "cases/snapshots.hpp"
 #include "core/density_scaling.hpp"
 #include "core/forces.hpp"
+#include "core/integrator.hpp"
 
 namespace dem::cases {
 
@@ -351,6 +352,7 @@ StageResult run_stage(RunContext& run, std::size_t index, const StageResult* res
     }
   }
   result.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+  if (s.quench) core::bring_to_rest(s.bodies);  // the next stage starts from rest
   core::reduce_wall_reactions(s, run.collectives);
   record_report_row(run, index);
   result.final = core::measure(s, run.collectives);

@@ -43,8 +43,8 @@ void rotate_clump(BodyStore& bd, std::size_t b, const Vec3& moment, double dt, d
   bd.q[b] = normalised(rotation_quaternion(dt * w_next) * q);
 }
 
-// State::quench: the free components of v and omega (and with them the angular momentum) go to
-// zero; fixed ones keep their prescribed values.
+// The free components of v and omega (and with them the angular momentum) go to zero; fixed ones
+// keep their prescribed values.
 void zero_free_velocities(BodyStore& bd, std::size_t b) {
   const std::uint8_t dof = bd.dof[b];
   for (int c = 0; c < 3; ++c) {
@@ -64,6 +64,10 @@ Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec
   return apply_world_scaling(q, principal.cwiseInverse(), v);
 }
 
+void bring_to_rest(BodyStore& bd) {
+  for (std::size_t b = 0; b < bd.n_owned; ++b) zero_free_velocities(bd, b);
+}
+
 void sync_angular_momentum(BodyStore& bd, std::size_t b) {
   bd.angmom[b] = apply_world_inertia(bd.q[b], bd.inertia[b], bd.w[b]);
 }
@@ -77,6 +81,9 @@ void integrate(State& s) {
     alpha_of[m] = s.local_damping_override >= 0.0 ? s.local_damping_override
                                                  : s.materials[m].local_damping;
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    // State::quench: each step starts from rest, v^{n+1/2} = dt F / m. The velocity of the move
+    // stays until the next step's forces, so the incremental springs (bonds, shear) see the move.
+    if (s.quench) zero_free_velocities(bd, b);
     const double alpha = alpha_of[bd.material[b]];
     const std::uint8_t dof = bd.dof[b];
     const double kick = dt_v / bd.mass[b];
@@ -104,8 +111,6 @@ void integrate(State& s) {
       if (bd.tmpl[b] == kSphereTemplate && (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0))
         bd.q[b] = normalised(rotation_quaternion(dt * w) * bd.q[b]);
     }
-  if (s.quench)
-    for (std::size_t b = 0; b < bd.n_owned; ++b) zero_free_velocities(bd, b);
 }
 
 }  // namespace dem::core

@@ -29,6 +29,9 @@ inline Vec3 apply_world_scaling(const Quat& q, const Vec3& factors, const Vec3& 
 }
 Vec3 apply_world_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
 Vec3 apply_world_inverse_inertia(const Quat& q, const Vec3& principal, const Vec3& v);
+// Zeroes the free velocity and spin components of the owned bodies (fixed ones keep their
+// prescribed values): the end of a quenched stage (State::quench).
+void bring_to_rest(BodyStore& bodies);
 // angmom[b] = I_world w[b]: call after setting w of a body by hand.
 void sync_angular_momentum(BodyStore& bodies, std::size_t b);
 

@@ -49,8 +49,12 @@ struct State {
   Vec3 gravity = Vec3::Zero();
   double skin = 0.0;
   double local_damping_override = -1.0;  // < 0: each material's own alpha
-  // Static relaxation: the free velocity and spin components are zeroed after every step, so
-  // each step moves a body by F dt^2 / m (steepest descent) and no momentum builds up.
+  // Static relaxation: each step starts from rest (the free velocity and spin components zeroed
+  // before the kick), so it moves a body by F dt^2 / m (steepest descent) and no momentum builds
+  // up. The velocity of that move, dt F / m, is kept until the next step's forces: incremental
+  // springs (bonds, contact shear) integrate it, so they follow the bodies' moves (a quench that
+  // zeroed it after the move left bonds blind to it). The stage loop brings the bodies to rest
+  // at the end of a quenched stage (bring_to_rest).
   bool quench = false;
   TimeStepControl dt_control;
   double dt = 0.0;

@@ -7,7 +7,7 @@ A rigid box with frictionless walls, filled layer by layer by the undercompactio
 (MODELS.md e; Jiang et al. 2003): each layer's spheres are generated at random above the last
 layer, a platen of its own compresses them to the layer's undercompacted height h_i, the spheres
 become clumps (clump runs), and the layer is cycled with gravity and friction off and the
-velocities zeroed every step (quench) while the replacement's overlaps relax, so they push apart
+each step started from rest (quench) while the replacement's overlaps relax, so they push apart
 without setting the bed in motion. At each geogrid level a sheet is generated between two
 temporary walls, which are removed as the next layer is poured. The surface is then compacted by
 a servo platen on the frictionless particles until the bed's collapse has slowed (rms speed

@@ -4,7 +4,8 @@
 // each relaxed to equilibrium and compared with the exact statics of the discrete chain (1e-3)
 // and with beam theory (2%); a bond breaks at the step its stress reaches the strength, in tension
 // and in shear (with the Mohr-Coulomb gain of a compressed bond); an undamped vibrating beam keeps
-// its energy.
+// its energy; a quenched bond follows its pebbles' moves (a steady pull comes to rest at the
+// stretch F / (kn A)).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -349,4 +350,27 @@ TEST_CASE("a rigidly turned bonded pair keeps its bond forces attached to its bo
   CHECK((h2.mb - turn_z * before.mb).norm() < 1e-3 * before.mb.norm());
   CHECK((h2.fs - turn_z * before.fs).norm() < 1e-3 * before.fs.norm());
   CHECK(h2.fn == Approx(before.fn).epsilon(1e-3));
+}
+
+TEST_CASE("a quenched bond holds a steady pull at the stretch F / (kn A)", "[unit][bond][quench]") {
+  // Static relaxation moves the pulled pebble by (F - Fn) dt^2 / m a step; the bond must see
+  // those moves (a quench that zeroed the velocity after the move left Fn at 0, and the pebble
+  // walked away at F dt^2 / m a step with its bond intact).
+  BondModel m = stiff_bond(1.5);
+  Scenario s = bonded_scenario(m, 0.0);
+  const double gap0 = 1e-4, pull = 50.0;
+  s.add_sphere(Vec3::Zero(), kR);
+  s.add_sphere(Vec3(2 * kR + gap0, 0, 0), kR);
+  s.state.bodies.dof[0] = dem::core::kFixAll;
+  s.state.bodies.f_applied[1] = Vec3(pull, 0, 0);
+  bond(s, 0, 1);
+  s.state.quench = true;
+  s.start();
+  s.step(3000);
+  const auto& bd = s.state.bodies;
+  const double stretch = (bd.x[s.index_of(2)] - bd.x[s.index_of(1)]).norm() - (2 * kR + gap0);
+  const double kn_area = s.state.bonds.section[0].kn_area;
+  CHECK(s.state.bonds.bonds[0].state == BondState::kBonded);
+  CHECK(stretch == Approx(pull / kn_area).epsilon(1e-6));
+  CHECK(s.state.bonds.bonds[0].h.fn == Approx(pull).epsilon(1e-6));
 }

@@ -1,9 +1,11 @@
-// Static relaxation (State::quench, a stage's `quench = true`): velocities zeroed after every
-// step, so each step moves a body by F dt^2 / m and overlaps push apart without momentum.
+// Static relaxation (State::quench, a stage's `quench = true`): each step starts from rest, so it
+// moves a body by F dt^2 / m and overlaps push apart without momentum; the move's velocity
+// dt F / m is kept for the next step's incremental springs, and bring_to_rest ends the stage.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
+#include "core/integrator.hpp"
 #include "core/linear_contact.hpp"
 #include "support/scenario.hpp"
 
@@ -30,7 +32,7 @@ double gap(const Scenario& s, double r) {
 
 }  // namespace
 
-TEST_CASE("a quenched step moves each body by F dt^2 / m and leaves it at rest", "[unit][quench]") {
+TEST_CASE("a quenched step moves each body by F dt^2 / m at the velocity dt F / m", "[unit][quench]") {
   const double r = 0.01, overlap = 1e-4;
   Scenario s = overlapping_pair(r, overlap, true);
   const double kn = dem::core::linear_kn_pair(318e6, r, r), m = s.state.bodies.mass[0];
@@ -38,6 +40,12 @@ TEST_CASE("a quenched step moves each body by F dt^2 / m and leaves it at rest",
   s.step();
   // The first step's force is kn * overlap on each sphere, away from the other.
   CHECK(gap(s, r) == Approx(-overlap + 2.0 * kn * overlap * dt * dt / m).epsilon(1e-9));
+  for (const Vec3& v : s.state.bodies.v) CHECK(v.norm() == Approx(kn * overlap * dt / m).epsilon(1e-9));
+  // The second step starts from rest again: it moves by its own force only, not by two kicks.
+  const double gap1 = gap(s, r);
+  s.step();
+  CHECK(gap(s, r) - gap1 == Approx(-2.0 * kn * gap1 * dt * dt / m).epsilon(1e-6));
+  dem::core::bring_to_rest(s.state.bodies);
   for (const Vec3& v : s.state.bodies.v) CHECK(v.norm() == 0.0);
 }
 
@@ -51,7 +59,7 @@ TEST_CASE("quenched overlaps relax to zero with no kinetic energy, unquenched on
   // Steepest descent: the overlap decays geometrically and never turns into a gap.
   CHECK(gap(q, r) < 0.0);
   CHECK(gap(q, r) > -1e-9 * overlap);
-  for (const Vec3& v : q.state.bodies.v) CHECK(v.norm() == 0.0);
+  for (const Vec3& v : q.state.bodies.v) CHECK(v.norm() < 1e-9 * overlap / q.state.dt);
   // Without the quench the spring's energy becomes motion: they separate and keep moving.
   CHECK(gap(free, r) > 10.0 * overlap);
   CHECK(free.state.bodies.v[0].norm() > 0.0);
@@ -70,10 +78,11 @@ TEST_CASE("a quench zeroes only the free components: a prescribed velocity stays
   CHECK(bd.v[b].y() == 0.0);
 }
 
-TEST_CASE("a quenched clump pushed off-centre turns but keeps no spin or angular momentum",
+TEST_CASE("a quenched clump pushed off-centre turns but keeps only one step's spin",
           "[unit][quench]") {
   // A dumbbell tilted about y with its lower pebble pressed into the floor: the contact force
-  // has a lever, so the clump turns each step, and the quench leaves omega = L = 0.
+  // has a lever, so the clump turns each step; the quench keeps L = dt M of the last step only,
+  // and bring_to_rest leaves omega = L = 0.
   Scenario s(test_material(318e6, 1.5, 0.0));
   const double r = 0.01, a = 0.02;
   dem::core::ClumpTemplate t;
@@ -90,7 +99,12 @@ TEST_CASE("a quenched clump pushed off-centre turns but keeps no spin or angular
   s.state.quench = true;
   s.start();
   s.step(5);
-  const auto& bd = s.state.bodies;
+  auto& bd = s.state.bodies;
+  const double dt = s.state.dt;
+  CHECK(bd.t[0].norm() > 0.0);
+  CHECK((bd.angmom[0] - dt * bd.t[0]).norm() <= 1e-12 * bd.angmom[0].norm());
+  CHECK((bd.v[0] - dt / bd.mass[0] * bd.f[0]).norm() <= 1e-12 * bd.v[0].norm());
+  dem::core::bring_to_rest(bd);
   CHECK(bd.w[0].norm() == 0.0);
   CHECK(bd.angmom[0].norm() == 0.0);
   CHECK(bd.v[0].norm() == 0.0);
