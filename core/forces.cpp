@@ -32,7 +32,8 @@ void compute_bond_forces(State& s) {
     const int b1 = pb.body[i], b2 = pb.body[j];
     const Vec3 rel_vel = point_velocity(bd, b2, xc) - point_velocity(bd, b1, xc);
     const BondModel& model = s.bond_models[bond.model];
-    const BondState st = parallel_bond_update(model, bl.section[k], nrm, rel_vel,
+    const Vec3 centre_vel = point_velocity(bd, b2, pb.x[j]) - point_velocity(bd, b1, pb.x[i]);
+    const BondState st = parallel_bond_update(model, bl.section[k], nrm, rel_vel, centre_vel,
                                               bd.w[b2] - bd.w[b1], 0.5 * (bd.w[b1] + bd.w[b2]),
                                               s.dt, bond.h);
     if (st != BondState::kBonded) {

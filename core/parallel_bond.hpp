@@ -2,7 +2,8 @@
 // cement of radius Rb = lambda min(R1, R2) between two pebbles carries a force and a moment,
 // linearly elastic and incremental, until its peripheral stress reaches the strength:
 //   A = pi Rb^2, I = pi Rb^4 / 4, J = 2 I;   kn = E / (R1 + R2), ks = kn / kappa   (eqs 11a, 12a)
-//   Fn += kn A du_n,  Fs -= ks A du_s,  Mt -= ks J dth_t,  Mb -= kn I dth_b         (b.2)
+//   Fn += kn A du_n (the centres' move along the mean of the last and new normal),
+//   Fs -= ks A du_s,  Mt -= ks J dth_t,  Mb -= kn I dth_b         (b.2)
 //   sigma = Fn / A + beta |Mb| Rb / I,  tau = |Fs| / A + beta |Mt| Rb / J          (eqs 13-14)
 //   tension break if sigma >= sigma_c, else shear break if tau >= c - (Fn / A) tan(phi)  (b.4)
 // Fn > 0 is tension; the force on pebble 2 is -Fn n + Fs, the pair moment on body 2 Mt n + Mb,
@@ -103,20 +104,30 @@ inline void turn_with_pair(Vec3& t, const Vec3& dtheta, const Vec3& n) {
 }
 
 // One step of an intact bond: rel_vel = velocity of pebble 2 minus pebble 1 at the contact point,
-// rel_spin = omega2 - omega1, mean_spin = (omega1 + omega2) / 2. Updates h; returns the new state
+// centre_vel = velocity of pebble 2's centre minus pebble 1's, rel_spin = omega2 - omega1,
+// mean_spin = (omega1 + omega2) / 2. Updates h; returns the new state
 // (kBonded, or the break mode, in which case h holds the forces at failure and the caller zeroes
 // them).
 inline BondState parallel_bond_update(const BondModel& m, const BondSection& s, const Vec3& n,
-                                      const Vec3& rel_vel, const Vec3& rel_spin,
+                                      const Vec3& rel_vel, const Vec3& centre_vel,
+                                      const Vec3& rel_spin,
                                       const Vec3& mean_spin, double dt, BondHistory& h) {
   const Vec3 n_old = h.normal.squaredNorm() > 0.0 ? h.normal : n;
   const Vec3 dtheta = n_old.cross(n) + (mean_spin.dot(n) * dt) * n;
   turn_with_pair(h.fs, dtheta, n);
   turn_with_pair(h.mb, dtheta, n);
   h.normal = n;
+  // The normal force follows the change of the centres' distance: their relative move along the
+  // mean of the last and the new normal. (|d1| - |d0| = du . (d1 + d0) / (|d1| + |d0|), so the
+  // mean normal is exact to second order. The new normal alone adds |du_s|^2 / 2L of spurious
+  // stretch for each step's transverse move du_s: a tension that grew every step of a vibrating
+  // sheet, up to 0.14 mm of stretch, a third of the breaking stretch, in the d45 footing bed.)
+  const Vec3 mid = n_old + n;
+  const double mid2 = mid.squaredNorm();
+  const double un_centres = centre_vel.dot(mid2 > 1e-12 ? Vec3(mid / std::sqrt(mid2)) : n);
   const double un = rel_vel.dot(n);
   const double wn = rel_spin.dot(n);
-  h.fn += s.kn_area * un * dt;
+  h.fn += s.kn_area * un_centres * dt;
   h.fs -= (s.ks_area * dt) * (rel_vel - un * n);
   h.mt -= s.k_twist * wn * dt;
   h.mb -= (s.k_bend * dt) * (rel_spin - wn * n);

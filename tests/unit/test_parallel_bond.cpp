@@ -4,7 +4,7 @@
 // each relaxed to equilibrium and compared with the exact statics of the discrete chain (1e-3)
 // and with beam theory (2%); a bond breaks at the step its stress reaches the strength, in tension
 // and in shear (with the Mohr-Coulomb gain of a compressed bond); an undamped vibrating beam keeps
-// its energy; a quenched bond follows its pebbles' moves (a steady pull comes to rest at the
+// its energy; a bond turned about its partner carries kn A times its true stretch; a quenched bond follows its pebbles' moves (a steady pull comes to rest at the
 // stretch F / (kn A)).
 #include <catch2/catch.hpp>
 
@@ -322,15 +322,24 @@ TEST_CASE("a rigidly turned bonded pair keeps its bond forces attached to its bo
   const dem::core::BondHistory loaded = s.state.bonds.bonds[0].h;
   REQUIRE(loaded.mb.norm() > 0.0);
   REQUIRE(loaded.fs.norm() > 0.0);
-  // Turn about x through both centres: the pair (now slightly off the x axis) spins as one body.
+  // A rigid turn by 90 degrees about `axis` through `centre` in n_turn steps. Each step is set
+  // up as the leapfrog has it for free bodies: the positions on the turn, the velocity the chord
+  // of the move that brought them there (v^{n-1/2}), the spin the turn's.
   const int n_turn = 20000;
   const double w = 0.5 * std::numbers::pi / (n_turn * dt);
-  for (int k = 0; k < n_turn; ++k) {
-    const Vec3 axis_w(w, 0, 0);
-    set(1, axis_w.cross(bd.x[s.index_of(1)]), axis_w);
-    set(2, axis_w.cross(bd.x[s.index_of(2)]), axis_w);
-    s.step(1);
-  }
+  auto turn = [&](const Vec3& axis, const Vec3& centre) {
+    const Vec3 start[2] = {bd.x[s.index_of(1)] - centre, bd.x[s.index_of(2)] - centre};
+    for (int k = 1; k <= n_turn; ++k) {
+      const Eigen::AngleAxisd now(k * w * dt, axis), last((k - 1) * w * dt, axis);
+      for (int b = 0; b < 2; ++b) {
+        bd.x[s.index_of(b + 1)] = centre + now * start[b];
+        set(b + 1, (now * start[b] - last * start[b]) / dt, w * axis);
+      }
+      s.step(1);
+    }
+  };
+  // Turn about x through both centres: the pair (now slightly off the x axis) spins as one body.
+  turn(Vec3::UnitX(), Vec3::Zero());
   const Eigen::AngleAxisd turn_x(0.5 * std::numbers::pi, Vec3::UnitX());
   const auto& h1 = s.state.bonds.bonds[0].h;
   CHECK((h1.mb - turn_x * loaded.mb).norm() < 1e-3 * loaded.mb.norm());
@@ -338,13 +347,7 @@ TEST_CASE("a rigidly turned bonded pair keeps its bond forces attached to its bo
   CHECK(h1.fn == Approx(loaded.fn).epsilon(1e-6));
   // Turn about z through the pair's middle: the normal turns by 90 degrees.
   const dem::core::BondHistory before = h1;
-  const Vec3 mid = 0.5 * (bd.x[s.index_of(1)] + bd.x[s.index_of(2)]);
-  for (int k = 0; k < n_turn; ++k) {
-    const Vec3 axis_w(0, 0, w);
-    set(1, axis_w.cross(bd.x[s.index_of(1)] - mid), axis_w);
-    set(2, axis_w.cross(bd.x[s.index_of(2)] - mid), axis_w);
-    s.step(1);
-  }
+  turn(Vec3::UnitZ(), 0.5 * (bd.x[s.index_of(1)] + bd.x[s.index_of(2)]));
   const Eigen::AngleAxisd turn_z(0.5 * std::numbers::pi, Vec3::UnitZ());
   const auto& h2 = s.state.bonds.bonds[0].h;
   CHECK((h2.mb - turn_z * before.mb).norm() < 1e-3 * before.mb.norm());
@@ -373,4 +376,38 @@ TEST_CASE("a quenched bond holds a steady pull at the stretch F / (kn A)", "[uni
   CHECK(s.state.bonds.bonds[0].state == BondState::kBonded);
   CHECK(stretch == Approx(pull / kn_area).epsilon(1e-6));
   CHECK(s.state.bonds.bonds[0].h.fn == Approx(pull).epsilon(1e-6));
+}
+
+TEST_CASE("an orbiting bonded pebble's bond carries kn A times its true stretch", "[unit][bond]") {
+  // Pebble 2 orbits the clamped pebble 1, held by the bond's normal force alone (no shear
+  // stiffness, no spin), 5 mrad a step. Its distance then swings about the stretch of the
+  // centripetal force, and the bond force must stay kn A (L - L0) however far it has turned. The
+  // new normal alone would add L theta^2 / 2 of spurious stretch a step: 0.1 mm over this run
+  // against a 1 um stretch (the bond then holds the pebble 0.1 mm inside its rest length).
+  BondModel m = stiff_bond(1e12);
+  Scenario s = bonded_scenario(m, 0.0);
+  const double len = 2 * kR + 1e-4, theta = 0.005;
+  s.add_sphere(Vec3::Zero(), kR);
+  s.add_sphere(Vec3(len, 0, 0), kR);
+  auto& bd = s.state.bodies;
+  bd.dof[0] = dem::core::kFixAll;
+  bond(s, 0, 1);
+  s.set_dt(1e-6);
+  bd.v[1] = Vec3(0, len * theta / 1e-6, 0);
+  s.start();
+  const double kn_area = s.state.bonds.section[0].kn_area;
+  const double centripetal = bd.mass[1] * std::pow(theta / 1e-6, 2) * len;
+  double turned = 0.0, widest = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    s.step();
+    const Vec3 d = bd.x[s.index_of(2)] - bd.x[s.index_of(1)];
+    turned = std::atan2(d.y(), d.x());
+    widest = std::max(widest, d.norm() - len);
+  }
+  const Vec3 d = bd.x[s.index_of(2)] - bd.x[s.index_of(1)];
+  CHECK(std::fabs(turned) > 0.5);                        // it went round
+  CHECK(widest == Approx(2 * centripetal / kn_area).epsilon(0.1));  // swings to twice the mean stretch
+  // The last step's force is of the geometry before the last move: compare with that length.
+  const double before = (d - s.state.dt * bd.v[s.index_of(2)]).norm() - len;
+  CHECK(s.state.bonds.bonds[0].h.fn == Approx(kn_area * before).epsilon(1e-3));
 }
