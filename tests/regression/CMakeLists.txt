@@ -40,9 +40,11 @@ set_tests_properties(regression_direct_shear_mini PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 # The footing mini case (cases/footing/mini.toml): undercompaction layers, a geogrid sheet, the
-# footing loaded; physics and report checks, and the Fig 14-18 plots.
+# footing loaded; physics and report checks, the sheet's bonds carrying the force of their stretch
+# from the sheet's first checkpoint to the last (sheet_bonds.py: every checkpoint kept), and the
+# Fig 14-18 plots.
 add_test(NAME regression_footing_mini
-         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_sections.py footing_mini/plot footing_mini --depth 0.15 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/bed_profile.py footing_mini/checkpoints/$(cat footing_mini/checkpoints/latest) --layers 3 --png footing_mini/plot_profile.png && ls footing_mini/plot_fig14.png footing_mini/plot_fig15.png footing_mini/plot_fig16.png footing_mini/plot_fig17.png footing_mini/plot_fig18.png footing_mini/plot_profile.png")
+         COMMAND bash -c "rm -rf footing_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml --out footing_mini --quiet --set output.checkpoint_keep=1000 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_footing.py footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/sheet_bonds.py ${PROJECT_SOURCE_DIR}/cases/footing/mini.toml footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_footing.py footing_mini/plot footing_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/plot_sections.py footing_mini/plot footing_mini --depth 0.15 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/footing/bed_profile.py footing_mini/checkpoints/$(cat footing_mini/checkpoints/latest) --layers 3 --png footing_mini/plot_profile.png && ls footing_mini/plot_fig14.png footing_mini/plot_fig15.png footing_mini/plot_fig16.png footing_mini/plot_fig17.png footing_mini/plot_fig18.png footing_mini/plot_profile.png")
 set_tests_properties(regression_footing_mini PROPERTIES
   LABELS regression
   TIMEOUT 900
