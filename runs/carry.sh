@@ -50,7 +50,8 @@ case "$action" in
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=true
     eval "extra_args=($extra)"
     cd "$root"
-    nohup mpirun -np "$ranks" "$dem" run "$config" --out "$run_dir" --restart "$target" "${extra_args[@]}" \
+    # --bind-to none: Open MPI binds each job's ranks from core 0 on, so two 1-rank runs would share it
+    nohup mpirun -np "$ranks" --bind-to none "$dem" run "$config" --out "$run_dir" --restart "$target" "${extra_args[@]}" \
         >> "$run_dir.log" 2>&1 &
     echo "carry.sh: $name continues from step $step on $ranks rank(s), pid $!, log $run_dir.log" ;;
   *) usage ;;

@@ -467,8 +467,8 @@ for _size, _sets in (("d45", [(g, pt) for g in range(4) for pt in ("clumps", "sp
 # The d45 ladders with the friction fitted on our clumps to the paper's phi_peak = 53 deg (mini
 # direct shear, cases/calibration/REPORT.md: mu = 0.488 against the paper's 0.32; E* kept, as it
 # sets the stiffness and time step, not the strength): is the soil's strength what keeps the d45
-# footing below the paper's capacity?
-for _grids in (0, 1):
+# footing below the paper's capacity? N = 0..3, the set of Fig 14 with clumps.
+for _grids in range(4):
     CASES.append(dict(next(c for c in CASES if c["name"] == f"footing_quarter_n{_grids}_clumps_d45_ml"),
                       name=f"footing_quarter_n{_grids}_clumps_d45_ml_mu049", friction=0.488))
 
