@@ -36,9 +36,16 @@ std::string SeriesWriter::resume(const std::filesystem::path& path,
   std::ifstream in(path);
   std::string line;
   if (!in || !std::getline(in, line) || line != header(columns)) {
+    std::string kept_as;
+    if (in) {  // another layout (a changed config): keep the old rows beside the new series
+      in.close();
+      const std::filesystem::path old = path.parent_path() / core::str(path.stem().string(), "_to_step_", last_step, ".csv");
+      std::filesystem::rename(path, old);
+      kept_as = core::str(" (the old one is kept as ", old.string(), ")");
+    }
     open(path, columns, true);
-    return core::str(path.string(), in ? " has other columns" : " is missing",
-                     ": the series starts again at the restart");
+    return core::str(path.string(), kept_as.empty() ? " is missing" : " has other columns",
+                     ": the series starts again at the restart", kept_as);
   }
   std::vector<std::string> kept{line};
   while (std::getline(in, line) && !in.eof()) {  // the last line may be cut short: only whole ones

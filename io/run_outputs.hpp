@@ -19,7 +19,8 @@ class SeriesWriter {
   void open(const std::filesystem::path& path, const std::vector<std::string>& columns, bool active);
   // For a restart: keeps the header and the complete rows of an existing file up to last_step
   // (what the run had written when its checkpoint was taken) and appends after them. Returns a
-  // note for the user when the file was missing or did not match (it is then started afresh).
+  // note for the user when the file was missing or did not match (it is then started afresh, and
+  // a file of other columns is kept as <stem>_to_step_<last_step>.csv).
   std::string resume(const std::filesystem::path& path, const std::vector<std::string>& columns,
                      bool active, std::int64_t last_step);
   void row(const std::vector<double>& values);
