@@ -5,7 +5,7 @@ checks of REPORT.md: the ladder cut after a load, and optionally a material's de
 with two scalings (docs/CONFIG.md, stage `materials`).
 
 usage: ladder_variant.py IN.toml OUT.toml [--last-kPa P] [--mass-scale MATERIAL=S]
-The output keeps every other line of IN.toml; the restart from IN's checkpoint then needs
+The rest of IN.toml is kept as it is; a restart from a checkpoint of IN then needs
 `--allow-config-change` and IN's case name (`--set 'case.name="..."'`).
 """
 import argparse
