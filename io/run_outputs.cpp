@@ -39,7 +39,8 @@ std::string SeriesWriter::resume(const std::filesystem::path& path,
     std::string kept_as;
     if (in) {  // another layout (a changed config): keep the old rows beside the new series
       in.close();
-      const std::filesystem::path old = path.parent_path() / core::str(path.stem().string(), "_to_step_", last_step, ".csv");
+      const std::filesystem::path old =
+          path.parent_path() / core::str(path.stem().string(), "_to_step_", last_step, ".csv");
       std::filesystem::rename(path, old);
       kept_as = core::str(" (the old one is kept as ", old.string(), ")");
     }

@@ -46,7 +46,7 @@ def main():
     blocks = [lines[s:e] for s, e in zip(starts, starts[1:] + [tail_at])]
     out, loads = [], 0
     for block in blocks:
-        m = next((LOAD.match(l) for l in block if LOAD.match(l)), None)
+        m = next(filter(None, map(LOAD.match, block)), None)
         if m and a.last_kPa is not None and float(m.group(1)) > a.last_kPa + 1e-9:
             continue
         if m:
@@ -58,9 +58,13 @@ def main():
         out += block
     if loads == 0:
         sys.exit(f"ladder_variant.py: no load stage of {a.config} is kept (names load_<P>kPa)")
+    variant = "".join(head + out + tail)
+    try:  # the variant must still parse (a load stage with its own [stages.materials.X] would not)
+        tomllib.loads(variant)
+    except tomllib.TOMLDecodeError as e:
+        sys.exit(f"ladder_variant.py: the variant of {a.config} is not valid TOML ({e}); nothing written")
     with open(a.out + ".part", "w") as f:
-        f.writelines(head + out + tail)
-    tomllib.loads(open(a.out + ".part").read())  # the variant must still parse
+        f.write(variant)
     os.replace(a.out + ".part", a.out)
     print(f"ladder_variant.py: {a.out}: {loads} load stage(s)" + (f", {scale[0]} mass_scale {scale[1]:g} in each" if scale else ""))
 
