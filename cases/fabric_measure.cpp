@@ -35,9 +35,10 @@ json measure_fabric(const core::State& s, const core::BoxRegion& region, core::C
       const int j = pl.partner[p];
       const core::Vec3 x = core::pair_contact(pb.x[i], pb.r[i], pb.x[j], pb.r[j]).point;
       if ((x.array() < region.lo.array()).any() || (x.array() > region.hi.array()).any()) continue;
-      // Seen from pebble i (side 1): the normal from j to i, the force on i (minus the slot's).
+      // Seen from pebble i (side 1): the normal from j to i, the force on i (the pair's force is
+      // the one on j).
       const core::Vec3 n = (pb.x[i] - pb.x[j]).normalized();
-      const core::Vec3 f = -pl.slot[p].force;
+      const core::Vec3 f = -pl.force[p];
       const double fn = f.dot(n);
       const core::Vec3 ft = f - fn * n;
       const double row[kValues] = {static_cast<double>(pb.key[i]), static_cast<double>(pb.key[j]),

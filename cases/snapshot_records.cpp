@@ -47,7 +47,7 @@ ContactRecords contact_records(const core::State& s) {
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p)
       if (pl.touching[p]) {
         const int j = pl.partner[p];
-        add_contact(out, pb.x[i], pb.x[j], pl.history[p], pl.slot[p].force,
+        add_contact(out, pb.x[i], pb.x[j], pl.history[p], pl.force[p],
                     core::pair_contact(pb.x[i], pb.r[i], pb.x[j], pb.r[j]).point, -1);
       }
   }

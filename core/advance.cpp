@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "core/forces.hpp"
 #include "core/integrator.hpp"
@@ -34,35 +35,18 @@ class ScopedStage {
   Clock::time_point start_;
 };
 
-// Spreads the low 21 bits of v so that two zero bits follow each (Morton code helper).
-std::uint64_t spread_bits(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
-// Owned bodies in Morton (Z) order of their cells, so that neighbours in space are neighbours
-// in memory in all three directions. Array order never changes results (sums are canonical).
+// Owned bodies in Morton (Z) order of their positions (core/pair_list.hpp, lattice_morton), so
+// that neighbours in space are neighbours in memory in all three directions, and pass 1, which
+// visits the rows on the same curve, reads the owned pebbles nearly in array order. Array order
+// never changes results (sums are canonical).
 void sort_owned_bodies(State& s) {
   BodyStore& bd = s.bodies;
   if (bd.n_owned < 2) return;
-  double r_max = 0.0;
-  for (std::size_t b = 0; b < bd.n_owned; ++b)
-    r_max = std::max(r_max, bd.scale[b] * s.templates[bd.tmpl[b]].bounding_radius);
-  CellGrid grid;
-  grid.build(bd.x, bd.n_owned, 2.0 * r_max + s.skin, 4 * bd.n_owned);
-  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(bd.n_owned);
-  for (std::size_t b = 0; b < bd.n_owned; ++b) {
-    const auto c = grid.coords_of(bd.x[b]);
-    keyed[b] = {spread_bits(c[0]) | spread_bits(c[1]) << 1 | spread_bits(c[2]) << 2, b};
-  }
+  std::vector<std::tuple<std::uint64_t, Gid, std::size_t>> keyed(bd.n_owned);
+  for (std::size_t b = 0; b < bd.n_owned; ++b) keyed[b] = {lattice_morton(bd.x[b]), bd.gid[b], b};
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::size_t> order(bd.size());
-  for (std::size_t b = 0; b < bd.n_owned; ++b) order[b] = keyed[b].second;
+  for (std::size_t b = 0; b < bd.n_owned; ++b) order[b] = std::get<2>(keyed[b]);
   for (std::size_t g = bd.n_owned; g < bd.size(); ++g) order[g] = g;
   bd.permute(order);
 }
@@ -78,35 +62,48 @@ double max_pebble_displacement(const State& s) {
 
 namespace {
 
-// One body's critical step (MODELS.md g.1): sqrt(m / k_tran) and sqrt(I_min / k_rot), the smaller
-// of the two; `rotation` says which.
-double body_critical_dt(const State& s, std::size_t b, bool& rotation) {
+// Translational and rotational spring sums of one body (MODELS.md g.1).
+struct SpringSums {
+  double kt = 0.0, kr = 0.0;
+};
+
+// The pair springs of every body, summed in the canonical row order (as pass 1 sums forces), so
+// the estimate has the same bits on any rank count. Shear springs act at lever r (pebble
+// radius); every spring also at the pebble's offset from the body centre (clumps).
+std::vector<SpringSums> pair_spring_sums(const State& s) {
   const BodyStore& bd = s.bodies;
   const PebbleStore& pb = s.pebbles;
   const PairList& pl = s.pairs;
-  // Sums in the canonical gather order (side-1 pairs, side-2 pairs, walls), so the estimate has
-  // the same bits on any rank count. Shear springs act at lever r (pebble radius); every spring
-  // also at the pebble's offset from the body centre (clumps).
-  double kt = 0.0, kr = 0.0;
+  std::vector<SpringSums> sums(bd.size());
+  auto add = [&](int i, double kn, double ks) {
+    const int b = pb.body[i];
+    const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
+    sums[b].kt += kn + ks;
+    sums[b].kr += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
+  };
+  for (const int i : pl.row_order)
+    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
+      const int j = pl.partner[p];
+      const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
+      const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
+      add(i, kn, kn * law.inv_kratio);
+      add(j, kn, kn * law.inv_kratio);
+    }
+  return sums;
+}
+
+// One body's critical step (MODELS.md g.1): sqrt(m / k_tran) and sqrt(I_min / k_rot), the smaller
+// of the two; `rotation` says which. `pairs` holds its pair springs; walls and bonds follow in
+// their canonical orders.
+double body_critical_dt(const State& s, std::size_t b, const SpringSums& pairs, bool& rotation) {
+  const BodyStore& bd = s.bodies;
+  const PebbleStore& pb = s.pebbles;
+  double kt = pairs.kt, kr = pairs.kr;
   auto add = [&](int i, double kn, double ks) {
     const double offset2 = (pb.x[i] - bd.x[b]).squaredNorm();
     kt += kn + ks;
     kr += ks * pb.r[i] * pb.r[i] + (kn + ks) * offset2;
   };
-  auto add_pair = [&](int i, int j, int own) {
-    const ContactLaw& law = s.laws.get(pb.material[i], pb.material[j]);
-    const double kn = linear_kn_pair(law.emod, pb.r[i], pb.r[j]);
-    add(own, kn, kn * law.inv_kratio);
-  };
-  for (int i = pb.body_first[b]; i < pb.body_first[b + 1]; ++i)
-    for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) add_pair(i, pl.partner[p], i);
-  for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
-    const int p = pl.gather_pair[k];
-    const int j = pl.partner[p];
-    const int i = static_cast<int>(std::upper_bound(pl.first.begin(), pl.first.end(), p) -
-                                   pl.first.begin()) - 1;
-    add_pair(i, j, j);
-  }
   for (int e = s.wall_contacts.body_first[b]; e < s.wall_contacts.body_first[b + 1]; ++e) {
     const int i = s.wall_contacts.pebble[e];
     const ContactLaw& law = s.laws.get(pb.material[i], s.walls[s.wall_contacts.wall[e]].material);
@@ -147,18 +144,20 @@ double body_critical_dt(const State& s, std::size_t b, bool& rotation) {
 double estimate_critical_dt(const State& s, Collectives& collectives) {
   double dt = std::numeric_limits<double>::infinity();
   bool rotation;
+  const std::vector<SpringSums> pairs = pair_spring_sums(s);
   for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
-    if (s.bodies.dof[b] != kFixAll) dt = std::min(dt, body_critical_dt(s, b, rotation));
+    if (s.bodies.dof[b] != kFixAll) dt = std::min(dt, body_critical_dt(s, b, pairs[b], rotation));
   return collectives.min(dt);
 }
 
 CriticalBody critical_body(const State& s, Collectives& collectives) {
   double dt = std::numeric_limits<double>::infinity();
   CriticalBody mine;
+  const std::vector<SpringSums> pairs = pair_spring_sums(s);
   for (std::size_t b = 0; b < s.bodies.n_owned; ++b) {
     if (s.bodies.dof[b] == kFixAll) continue;
     bool rotation;
-    const double d = body_critical_dt(s, b, rotation);
+    const double d = body_critical_dt(s, b, pairs[b], rotation);
     if (d < dt || (d == dt && s.bodies.gid[b] < mine.gid))
       dt = d, mine = {s.bodies.gid[b], rotation, s.bodies.material[b]};
   }
@@ -202,7 +201,6 @@ void rebuild_lists(State& s, Halo& halo, double list_skin) {
   halo.exchange_ghosts(s);
   layout_pebbles(s.pebbles, s.bodies, s.templates);
   build_pair_list(s.pairs, s.pebbles, list_skin, s.grid);
-  build_gather_lists(s.pairs, s.pebbles, s.bodies.n_owned);
   build_bond_list(s.bonds, s.pebbles, s.pairs, s.bodies.n_owned, s.bond_models, s.faults);
   build_wall_contacts(s.wall_contacts, s.pebbles, s.bodies.n_owned, s.walls, list_skin);
   restore_histories(s.pairs, s.pebbles, s.carried_histories);
@@ -216,6 +214,7 @@ void rebuild_lists(State& s, Halo& halo, double list_skin) {
 
 void rebuild(State& s, Halo& halo, Collectives& collectives) {
   rebuild_lists(s, halo, s.skin);
+  order_rows(s.pairs, s.pebbles, s.pebbles.x);  // the positions at this rebuild
   s.pebble_x_rebuild.assign(s.pebbles.x.begin(), s.pebbles.x.begin() + s.pebbles.n_owned);
   for (Wall& w : s.walls) w.mark_rebuild();
   s.dt_critical = estimate_critical_dt(s, collectives);
@@ -236,19 +235,24 @@ void rebuild_for_restart(State& s, Halo& halo, Collectives& collectives,
   // they may move skin/2 more before the next one: lists with twice the skin hold every contact
   // until then (the halo's reach must be one skin wider for the first ghost exchange).
   rebuild_lists(s, halo, 2.0 * s.skin);
+  // Every local pebble's position at the last rebuild, from the checkpoint: the owned ones are
+  // the displacement reference, and all of them give the canonical row order the uninterrupted
+  // run had.
   const PebbleStore& pb = s.pebbles;
-  s.pebble_x_rebuild.resize(pb.n_owned);
+  std::vector<Vec3> x_rebuild(pb.size());
   bool missing = false;
-  for (std::size_t i = 0; i < pb.n_owned; ++i) {
+  for (std::size_t i = 0; i < pb.size(); ++i) {
     const auto it = std::lower_bound(reference.key.begin(), reference.key.end(), pb.key[i]);
     if (it == reference.key.end() || *it != pb.key[i]) {
       missing = true;
       break;
     }
-    s.pebble_x_rebuild[i] = reference.x[it - reference.key.begin()];
+    x_rebuild[i] = reference.x[it - reference.key.begin()];
   }
   if (collectives.any(missing))
     throw InvariantError("restart: a pebble has no position at the last rebuild in the checkpoint");
+  order_rows(s.pairs, pb, x_rebuild);
+  s.pebble_x_rebuild.assign(x_rebuild.begin(), x_rebuild.begin() + pb.n_owned);
   s.force_rebuild = false;
 }
 

@@ -110,24 +110,12 @@ void gather_forces(State& s) {
   const WallContactList& wl = s.wall_contacts;
   const bool scaled = std::any_of(s.materials.begin(), s.materials.end(),
                                   [](const Material& m) { return m.mass_scale != 1.0; });
+  if (pl.body_sum.size() != bd.size())
+    throw InvariantError("gather: the bodies changed since pass 1 summed the pair forces");
   for (std::size_t b = 0; b < bd.n_owned; ++b) {
     const Vec3 xb = bd.x[b];
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    // Side 1, summed by pass 1 pebble by pebble.
-    for (int i = s.pebbles.body_first[b]; i < s.pebbles.body_first[b + 1]; ++i) {
-      f += pl.side1_force[i];
-      t += pl.side1_torque[i];
-    }
-    // Side 2: the body gets +F and its moment, from its slots in canonical order. Slots of pairs
-    // not touching hold zeros, so they add exact zeros: no branch. The slots are scattered: fetch
-    // 32 ahead (about 5 bodies of a dense bed; of 8, 16, 32 and 64 the fastest on W1).
-    for (int k = pl.gather_first[b]; k < pl.gather_first[b + 1]; ++k) {
-      if (k + 32 < static_cast<int>(pl.gather_pair.size()))
-        __builtin_prefetch(&pl.slot[pl.gather_pair[k + 32]]);
-      const PairSlot& sl = pl.slot[pl.gather_pair[k]];
-      f += sl.force;
-      t += sl.torque;
-    }
+    // The pairs, summed by pass 1 in the canonical order.
+    Vec3 f = pl.body_sum[b].force, t = pl.body_sum[b].torque;
     for (int e = wl.body_first[b]; e < wl.body_first[b + 1]; ++e) {
       for (int k = 0; k < wl.n_touch[e]; ++k) {
         const Vec3& force = wl.slot_force[e * kMaxWallTouches + k];

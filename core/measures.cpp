@@ -35,7 +35,7 @@ Measures measure(const State& s, Collectives& col) {
     n_candidates += pl.first[i + 1] - pl.first[i];
     for (int p = pl.first[i]; p < pl.first[i + 1]; ++p) {
       if (!pl.touching[p]) continue;
-      const double f = pl.slot[p].force.norm();
+      const double f = pl.force[p].norm();
       ++n_contacts;
       sums[kContactForce].add(f);
       max_force = std::max(max_force, f);

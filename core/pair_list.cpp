@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <tuple>
+
+#include "core/errors.hpp"
 
 namespace dem::core {
 
@@ -117,14 +120,10 @@ void build_pair_list(PairList& pairs, const PebbleStore& pb, double skin, CellGr
   for (std::size_t i = 0; i < n; ++i)
     std::sort(pairs.partner.begin() + pairs.first[i], pairs.partner.begin() + pairs.first[i + 1],
               [&](int a, int b) { return pb.key[a] < pb.key[b]; });
-  pairs.side1_pebbles.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    if (pairs.first[i] < pairs.first[i + 1]) pairs.side1_pebbles.push_back(static_cast<int>(i));
-  pairs.side1_force.assign(n, Vec3::Zero());
-  pairs.side1_torque.assign(n, Vec3::Zero());
+  pairs.row_order.clear();  // order_rows makes it
   pairs.history.assign(pairs.partner.size(), ContactForces{});
   pairs.touching.assign(pairs.partner.size(), 0);
-  pairs.slot.assign(pairs.partner.size(), PairSlot{Vec3::Zero(), Vec3::Zero()});
+  pairs.force.assign(pairs.partner.size(), Vec3::Zero());
   pairs.key_order.resize(n);
   std::iota(pairs.key_order.begin(), pairs.key_order.end(), 0);
   std::sort(pairs.key_order.begin(), pairs.key_order.end(),
@@ -159,30 +158,47 @@ void restore_histories(PairList& pairs, const PebbleStore& pb,
   }
 }
 
-void build_gather_lists(PairList& pairs, const PebbleStore& pb, std::size_t n_owned_bodies) {
-  std::vector<int>& first = pairs.gather_first;
-  first.assign(n_owned_bodies + 1, 0);
-  const std::size_t n = pb.size();
-  for (std::size_t i = 0; i < n; ++i)
-    for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p) {
-      const std::size_t bj = pb.body[pairs.partner[p]];
-      if (bj < n_owned_bodies) ++first[bj + 1];
-    }
-  for (std::size_t b = 0; b < n_owned_bodies; ++b) first[b + 1] += first[b];
-  // Side-2 entries of body b, keyed by (partner key, own key).
-  std::vector<std::pair<std::pair<std::int64_t, std::int64_t>, int>> keyed(first[n_owned_bodies]);
-  std::vector<int> fill(first.begin(), first.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int p = pairs.first[i]; p < pairs.first[i + 1]; ++p) {
-      const int j = pairs.partner[p];
-      const std::size_t bj = pb.body[j];
-      if (bj < n_owned_bodies) keyed[fill[bj]++] = {{pb.key[i], pb.key[j]}, p};
-    }
-  pairs.gather_pair.resize(keyed.size());
-  for (std::size_t b = 0; b < n_owned_bodies; ++b) {
-    std::sort(keyed.begin() + first[b], keyed.begin() + first[b + 1]);
-    for (int k = first[b]; k < first[b + 1]; ++k) pairs.gather_pair[k] = keyed[k].second;
+namespace {
+
+// Spreads the low 21 bits of v so that two zero bits follow each (Morton code helper).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t lattice_morton(const Vec3& x) {
+  // A fixed lattice, not one from the local bounding box: every rank, and a restart, find the
+  // same code from the same bits. Finer than any pebble: Morton order is hierarchical, so the
+  // order is the same coarse space-filling curve, and neighbours in space stay near in memory.
+  constexpr double kCellsPerMetre = 4096.0;
+  constexpr double kHalf = 1 << 20;
+  std::uint64_t code = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double c = std::floor(x[a] * kCellsPerMetre) + kHalf;
+    const double clamped = c < 0.0 ? 0.0 : (c > 2.0 * kHalf - 1.0 ? 2.0 * kHalf - 1.0 : c);
+    code |= spread_bits(static_cast<std::uint64_t>(clamped == clamped ? clamped : 0.0)) << a;
   }
+  return code;
+}
+
+void order_rows(PairList& pairs, const PebbleStore& pb, const std::vector<Vec3>& x_rebuild) {
+  const std::size_t n = pb.size();
+  if (x_rebuild.size() != n)
+    throw InvariantError("order_rows: the rebuild positions do not match the pebbles");
+  std::vector<std::tuple<std::uint64_t, std::int64_t, int>> keyed;
+  for (std::size_t i = 0; i < n; ++i)
+    if (pairs.first[i] < pairs.first[i + 1])
+      keyed.emplace_back(lattice_morton(x_rebuild[i]), pb.key[i], static_cast<int>(i));
+  std::sort(keyed.begin(), keyed.end());
+  pairs.row_order.resize(keyed.size());
+  for (std::size_t k = 0; k < keyed.size(); ++k) pairs.row_order[k] = std::get<2>(keyed[k]);
 }
 
 }  // namespace dem::core

@@ -1,13 +1,15 @@
-// Pebble pairs within reach (Verlet list with skin), their contact histories and force slots.
+// Pebble pairs within reach (Verlet list with skin), their contact histories and forces.
 // Built at each rebuild from the cell grid. A pair (i, j) is stored once, oriented so that
 // key(i) < key(j) (lower global id first), and only if at least one of the two bodies is owned:
 // a pair spanning two ranks is computed on both from identical inputs (DESIGN.md "Determinism").
-// Layout: CSR over pebbles i, partners sorted by key; history and slots aligned to the pairs.
-// Gather: each owned body sums, in a canonical order that depends only on keys, first the pairs
-// in which one of its pebbles is side 1 (pebble by pebble, partners by key: the CSR order; summed
-// already in pass 1), then the pairs in which it is side 2 (its gather list, sorted by (partner
-// key, own key)). So its force sum does not depend on array order or rank count.
-// Pass 1 also forms the moment of the side-2 force, so the gather only adds.
+// Layout: CSR over pebbles i ("rows"), partners sorted by key; histories aligned to the pairs.
+// Canonical order: pass 1 visits the rows in `row_order`, sorted by (Morton code of the pebble's
+// position at the last rebuild on a lattice fixed in space, key), and adds each force into the
+// two bodies' sums at once: the row's sum into side 1's body after the row, each pair's force
+// into side 2's body as it comes. A body's sum therefore takes its terms in an order set by
+// positions at the rebuild and keys only (every rank holds all pairs of its owned bodies), so it
+// does not depend on array order or rank count; a restart orders by the checkpoint's rebuild
+// positions and continues bit for bit.
 // History lifetime: created on first touch, reset when the pebbles separate, carried across a
 // rebuild by a merge-join on the pebble keys.
 #pragma once
@@ -24,12 +26,6 @@ namespace dem::core {
 struct KeyedHistory {
   std::int64_t key1, key2;
   ContactHistory h;
-};
-
-// Result of pass 1 for one pair: the force on side 2 and its moment about side 2's body centre.
-struct PairSlot {
-  Vec3 force;
-  Vec3 torque;
 };
 
 // Contact frame of two touching pebbles (MODELS.md a.1): unit normal i -> j, overlap and the
@@ -50,6 +46,12 @@ inline PairContact pair_contact(const Vec3& xi, double ri, const Vec3& xj, doubl
   return pair_contact(xi, ri, d, ri + rj, std::sqrt(d.squaredNorm()));
 }
 
+// Sum of the pair forces on one body and of their moments about its centre.
+struct BodySum {
+  Vec3 force;
+  Vec3 torque;
+};
+
 // Contact constants of one pair from radii, masses and E* (eqs 1-4): kn and the dashpots'
 // critical coefficient 2 sqrt(m_c kn). Formed at each rebuild (update_pair_constants); every
 // change of radii, masses or laws (stage start, clump replacement, mass scaling) forces one.
@@ -62,21 +64,18 @@ struct PairList {
   std::vector<int> first;     // pairs of pebble i: [first[i], first[i+1])
   std::vector<int> partner;   // pebble j of each pair
   std::vector<ContactForces> history;
-  // 0, or where the slot holds this step's force the contact's flags: ContactHistory::kTouching,
+  // 0, or where `force` holds this step's force the contact's flags: ContactHistory::kTouching,
   // with kSlipping while it slides. Apart from the forces, so that a history takes 32 B.
   std::vector<unsigned char> touching;
-  std::vector<PairSlot> slot;
+  std::vector<Vec3> force;  // this step's force on side 2 (zero when not touching), for output
   std::vector<PairStiffness> stiffness;  // per pair, from the last rebuild
   std::vector<int> partner_body;         // body of each pair's partner, from the last rebuild
   std::vector<double> radius_sum;        // R1 + R2 of each pair, from the last rebuild
-  // Per pebble: sum of -F and of its moment over the pairs where the pebble is side 1, made by
-  // pass 1 in CSR order (the canonical side-1 order), so the gather reads it instead of the slots.
-  // Zero at the rebuild; pass 1 renews only the pebbles with pairs (side1_pebbles): clump
-  // pebbles inside their clump have none.
-  std::vector<Vec3> side1_force, side1_torque;
-  std::vector<int> side1_pebbles;  // pebbles that are side 1 of at least one pair, ascending
-  std::vector<int> gather_first;  // per owned body: [gather_first[b], gather_first[b+1])
-  std::vector<int> gather_pair;   // pairs in which the body is side 2, canonical order
+  std::vector<int> row_order;  // pebbles with at least one pair, in the canonical order
+  // Per body (owned and ghost): this step's sum of pair forces and of their moments about the
+  // body's centre, made by pass 1 in the canonical order (ghosts' sums are not used). Force and
+  // moment side by side: pass 1 adds both into a scattered partner at once.
+  std::vector<BodySum> body_sum;
   std::vector<int> key_order;     // pebble indices sorted by key
 
   std::size_t size() const { return partner.size(); }
@@ -94,7 +93,11 @@ std::vector<KeyedHistory> save_histories(const PairList& pairs, const PebbleStor
 // Restores saved histories onto the new pairs (merge-join on keys); pairs not found start fresh.
 void restore_histories(PairList& pairs, const PebbleStore& pebbles,
                        const std::vector<KeyedHistory>& saved);
-// Canonical gather lists of the owned bodies.
-void build_gather_lists(PairList& pairs, const PebbleStore& pebbles, std::size_t n_owned_bodies);
+// Morton code of a position on the lattice of 2^-12 m cells fixed in space (21 bits an axis,
+// +-256 m about the origin; beyond it clamped, which keeps the order canonical).
+std::uint64_t lattice_morton(const Vec3& x);
+// Sorts the rows by (lattice_morton of x_rebuild[i], key): x_rebuild holds every local pebble's
+// position at the last rebuild (the current ones at a rebuild, the checkpoint's at a restart).
+void order_rows(PairList& pairs, const PebbleStore& pebbles, const std::vector<Vec3>& x_rebuild);
 
 }  // namespace dem::core

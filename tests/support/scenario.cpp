@@ -1,5 +1,7 @@
 #include "support/scenario.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <numbers>
 
@@ -18,6 +20,28 @@ core::Material test_material(double emod, double kratio, double friction, double
   m.kratio = kratio;
   m.friction = friction;
   return m;
+}
+
+core::Material damped_test_material() {
+  core::Material m = test_material(2e7, 1.5, 0.5);
+  m.damp_normal = 0.2;
+  m.damp_shear = 0.1;
+  return m;
+}
+
+core::ClumpTemplate rod_template(const std::string& name, const std::vector<double>& offsets,
+                                 double r, const core::Vec3& inertia) {
+  core::ClumpTemplate t;
+  t.name = name;
+  t.bounding_radius = 0.0;
+  for (const double x : offsets) {
+    t.pebble_pos.emplace_back(x, 0.0, 0.0);
+    t.pebble_radius.push_back(r);
+    t.bounding_radius = std::max(t.bounding_radius, std::abs(x) + r);
+  }
+  t.volume = static_cast<double>(offsets.size()) * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  t.inertia = inertia;
+  return t;
 }
 
 Scenario::Scenario(const core::Material& solid, const core::Material& wall) {

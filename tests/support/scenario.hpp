@@ -44,5 +44,11 @@ struct Scenario {
 };
 
 core::Material test_material(double emod, double kratio, double friction, double density = 2650.0);
+// test_material(2e7, 1.5, 0.5) with normal and shear dashpots (0.2, 0.1): every term of the law.
+core::Material damped_test_material();
+// A straight clump of equal spheres of radius r centred at x = offsets along the body x axis, with
+// the given principal moments (per unit density); volume the spheres' sum.
+core::ClumpTemplate rod_template(const std::string& name, const std::vector<double>& offsets,
+                                 double r, const core::Vec3& inertia);
 
 }  // namespace dem::testing

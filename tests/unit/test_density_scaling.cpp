@@ -17,14 +17,7 @@ namespace {
 
 // Two touching pebbles on the x axis: an elongated clump with unequal principal moments.
 ClumpTemplate dumbbell() {
-  ClumpTemplate t;
-  t.name = "dumbbell";
-  t.pebble_pos = {Vec3(-0.01, 0, 0), Vec3(0.01, 0, 0)};
-  t.pebble_radius = {0.01, 0.01};
-  t.volume = 2.0 * 4.18879e-6;
-  t.inertia = Vec3(1.0e-9, 2.0e-9, 2.0e-9);
-  t.bounding_radius = 0.02;
-  return t;
+  return dem::testing::rod_template("dumbbell", {-0.01, 0.01}, 0.01, Vec3(1.0e-9, 2.0e-9, 2.0e-9));
 }
 
 }  // namespace

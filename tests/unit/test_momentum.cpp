@@ -89,10 +89,7 @@ void fill_cloud(Scenario& s, double r0, std::uint64_t seed) {
 
 TEST_CASE("a free cloud of frictional damped spheres conserves linear and angular momentum",
           "[unit][conservation]") {
-  auto mat = dem::testing::test_material(2e7, 1.5, 0.5);
-  mat.damp_normal = 0.2;
-  mat.damp_shear = 0.1;
-  Scenario s(mat);
+  Scenario s(dem::testing::damped_test_material());
   const double r0 = 0.005;
   fill_cloud(s, r0, 2024);
   s.state.skin = 0.2 * r0;

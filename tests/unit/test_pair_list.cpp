@@ -1,5 +1,5 @@
 // The neighbour list equals the brute-force N^2 set of pairs within reach, on random clouds;
-// histories survive a rebuild; gather lists are in canonical order.
+// histories survive a rebuild; pass 1 visits only the rows with pairs.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -104,20 +104,14 @@ TEST_CASE("one size of pebble: one cell size", "[unit][neighbors]") {
   CHECK(dem::core::pair_search_small_radius(s.state.pebbles, s.state.skin) == s.state.pebbles.r_max);
 }
 
-TEST_CASE("pass 1 renews only the pebbles with pairs, the others' side-1 sums stay zero",
+TEST_CASE("pass 1 visits only the rows with pairs; each side's body gets the pair's force",
           "[unit][neighbors]") {
   using dem::core::Vec3;
   dem::testing::Scenario s(dem::testing::test_material(1e7, 1.5, 0.3));
   s.state.gravity = Vec3::Zero();
   // Two rods of three pebbles along x, end to end: only the end pebbles (0.02 and 0.03) meet.
-  dem::core::ClumpTemplate rod;
-  rod.name = "rod";
-  rod.pebble_pos = {Vec3(-0.02, 0, 0), Vec3(0, 0, 0), Vec3(0.02, 0, 0)};
-  rod.pebble_radius = {0.01, 0.01, 0.01};
-  rod.volume = 3.0 * 4.18879e-6;
-  rod.inertia = Vec3(2.0e-9, 1.0e-8, 1.0e-8);
-  rod.bounding_radius = 0.03;
-  const int t = s.add_template(rod);
+  const int t = s.add_template(
+      dem::testing::rod_template("rod", {-0.02, 0.0, 0.02}, 0.01, Vec3(2.0e-9, 1.0e-8, 1.0e-8)));
   s.add_clump(t, Vec3(0, 0, 0), 1.0);
   s.add_clump(t, Vec3(0.05, 0, 0), 1.0, dem::core::Quat::Identity(), Vec3(-0.01, 0, 0));
   s.start();
@@ -125,19 +119,16 @@ TEST_CASE("pass 1 renews only the pebbles with pairs, the others' side-1 sums st
   const auto& pl = s.state.pairs;
   const auto& pb = s.state.pebbles;
   REQUIRE(pl.size() == 1);
-  REQUIRE(pl.side1_pebbles.size() == 1);
-  const int i = pl.side1_pebbles[0];
+  REQUIRE(pl.row_order.size() == 1);
+  const int i = pl.row_order[0];
   CHECK(pl.first[i + 1] - pl.first[i] == 1);
   CHECK(pl.touching[0] != 0);
-  for (std::size_t k = 0; k < pb.size(); ++k) {
-    if (static_cast<int>(k) == i) continue;
-    CHECK(pl.side1_force[k] == Vec3::Zero());
-    CHECK(pl.side1_torque[k] == Vec3::Zero());
-  }
-  CHECK(pl.side1_force[i] == -pl.slot[0].force);  // the one pair's force, on side 1
-  CHECK(pl.side1_force[i].norm() > 0.0);
+  const int b1 = pb.body[i], b2 = pb.body[pl.partner[0]];
+  CHECK(pl.body_sum[b2].force == pl.force[0]);  // the one pair's force, on side 2
+  CHECK(pl.body_sum[b1].force == -pl.force[0]);
+  CHECK(pl.force[0].norm() > 0.0);
   // Pebbles changed without a rebuild: pass 1 refuses the list.
-  s.state.pairs.side1_force.pop_back();
+  s.state.pairs.first.pop_back();
   CHECK_THROWS_AS(dem::core::compute_pair_forces(s.state), dem::core::InvariantError);
 }
 
