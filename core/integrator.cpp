@@ -89,12 +89,17 @@ void integrate(State& s) {
     const double kick = dt_v / bd.mass[b];
     Vec3& v = bd.v[b];
     Vec3& w = bd.w[b];
+    // Undamped (alpha = 0, the peers' benchmarks), the force as it is: no sign tests.
+    const bool damping = alpha != 0.0;
     for (int c = 0; c < 3; ++c)
-      if (!(dof & (kFixVx << c))) v[c] += kick * damped(bd.f[b][c], v[c], alpha);
+      if (!(dof & (kFixVx << c)))
+        v[c] += kick * (damping ? damped(bd.f[b][c], v[c], alpha) : bd.f[b][c]);
     bd.x[b] += dt * v;
     // Local damping of the moment uses omega^{n-1/2} componentwise, world frame, as PFC.
-    const Vec3 moment(damped(bd.t[b][0], w[0], alpha), damped(bd.t[b][1], w[1], alpha),
-                      damped(bd.t[b][2], w[2], alpha));
+    const Vec3& t = bd.t[b];
+    const Vec3 moment = damping ? Vec3(damped(t[0], w[0], alpha), damped(t[1], w[1], alpha),
+                                       damped(t[2], w[2], alpha))
+                                : t;
     if (bd.tmpl[b] != kSphereTemplate) {
       rotate_clump(bd, b, moment, dt, s.dt_prev, dt_v);
     } else {
