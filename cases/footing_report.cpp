@@ -58,10 +58,14 @@ void add_held_loads(const io::CaseConfig& c, const ReportRowLayout& L, const std
     pressure.push_back(last[L.wall(w, ReportRowLayout::kNormalForce)] / r.footing_area / 1e6);
     settlement.push_back((z0 - wall_origin(L, last, w).z()) * 1e3);
     // The settlement rate as the hold ended, over its last rest window (0.1 s without one), or
-    // over the whole stage if it was shorter: how far from rest a "creeping" load was.
+    // over the whole stage if it was shorter: how far from rest a "creeping" load was. A load
+    // that ran through its travel before its second row is measured from the last row of the
+    // stage before it, where the load began.
     const double window = c.stages[k].rest_wall >= 0 ? c.stages[k].rest_time : 0.1;
     const double t_end = last[ReportRowLayout::kTime];
-    const std::vector<double>* from = stage_rows[k].front();
+    const std::vector<double>* from = stage_rows[k].size() == 1 && k > 0 && !stage_rows[k - 1].empty()
+                                          ? stage_rows[k - 1].back()
+                                          : stage_rows[k].front();
     for (auto it = stage_rows[k].rbegin(); it != stage_rows[k].rend(); ++it)
       if ((**it)[ReportRowLayout::kTime] <= t_end - window) {
         from = *it;

@@ -25,7 +25,13 @@ for box in r["boxes"]:
     check(abs(box["mean_measured_normal_stress_kPa"] / sn - 1.0) < 0.2,
           f"{sn:g} kPa box: the servo holds sigma_n on L (B - d) ({box['mean_measured_normal_stress_kPa']:.2f} kPa)")
     check(abs(box["max_slide_mm"] - 20.2) < 0.05, f"{sn:g} kPa box slid {box['max_slide_mm']:.3f} mm (20.2 planned)")
-    check(1.0 < box["slide_at_peak_mm"] < 15.0, f"{sn:g} kPa box peaks at {box['slide_at_peak_mm']:.2f} mm")
+    # The mini's curves are stick-slip plateaus: their highest point fell at 10.6-11.8, 11.6-19.4
+    # and 15.3-19.8 mm in three realizations (the same physics, summed in other orders). What
+    # holds in all: no peak before 1 mm, and the stress mobilised within 5 mm (0.70-1.00).
+    check(box["slide_at_peak_mm"] > 1.0, f"{sn:g} kPa box peaks at {box['slide_at_peak_mm']:.2f} mm")
+    early = max(t for t, x in zip(box["curve_shear_stress_kPa"], box["curve_slide_mm"]) if x <= 5.0)
+    check(early >= 0.6 * box["peak_shear_stress_kPa"],
+          f"{sn:g} kPa box mobilised within 5 mm ({early / box['peak_shear_stress_kPa']:.2f} of its peak)")
     check(box["residual_shear_stress_kPa"] < box["peak_shear_stress_kPa"], f"{sn:g} kPa box softens after the peak")
     check(box["curve_shear_stress_kPa"][0] < 0.2 * box["peak_shear_stress_kPa"], "no shear stress before the slide")
 peaks = r["peak_shear_stress_kPa"]
