@@ -35,15 +35,20 @@ class ScopedStage {
   Clock::time_point start_;
 };
 
-// Owned bodies in Morton (Z) order of their positions (core/pair_list.hpp, lattice_morton), so
-// that neighbours in space are neighbours in memory in all three directions, and pass 1, which
-// visits the rows on the same curve, reads the owned pebbles nearly in array order. Array order
-// never changes results (sums are canonical).
+// Owned bodies in Morton (Z) order of their first pebble's position (core/pair_list.hpp,
+// lattice_morton), so that neighbours in space are neighbours in memory in all three directions,
+// and pass 1, which visits the bodies' rows on the same curve, reads them in array order. Array
+// order never changes results (sums are canonical).
 void sort_owned_bodies(State& s) {
   BodyStore& bd = s.bodies;
   if (bd.n_owned < 2) return;
   std::vector<std::tuple<std::uint64_t, Gid, std::size_t>> keyed(bd.n_owned);
-  for (std::size_t b = 0; b < bd.n_owned; ++b) keyed[b] = {lattice_morton(bd.x[b]), bd.gid[b], b};
+  for (std::size_t b = 0; b < bd.n_owned; ++b) {
+    Vec3 first = bd.x[b];  // x_p = x + A(q) s r_p (MODELS.md c.2), as update_pebble_positions
+    if (bd.tmpl[b] != kSphereTemplate)
+      first += bd.q[b].toRotationMatrix() * (bd.scale[b] * s.templates[bd.tmpl[b]].pebble_pos[0]);
+    keyed[b] = {lattice_morton(first), bd.gid[b], b};
+  }
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::size_t> order(bd.size());
   for (std::size_t b = 0; b < bd.n_owned; ++b) order[b] = std::get<2>(keyed[b]);

@@ -192,10 +192,14 @@ void order_rows(PairList& pairs, const PebbleStore& pb, const std::vector<Vec3>&
   const std::size_t n = pb.size();
   if (x_rebuild.size() != n)
     throw InvariantError("order_rows: the rebuild positions do not match the pebbles");
+  // A row takes its body's code, the code of the body's first pebble: a body's rows stay together,
+  // in pebble order as in memory, and the bodies follow the curve as the owned ones lie in memory
+  // (advance.cpp, sort_owned_bodies).
   std::vector<std::tuple<std::uint64_t, std::int64_t, int>> keyed;
   for (std::size_t i = 0; i < n; ++i)
     if (pairs.first[i] < pairs.first[i + 1])
-      keyed.emplace_back(lattice_morton(x_rebuild[i]), pb.key[i], static_cast<int>(i));
+      keyed.emplace_back(lattice_morton(x_rebuild[pb.body_first[pb.body[i]]]), pb.key[i],
+                         static_cast<int>(i));
   std::sort(keyed.begin(), keyed.end());
   pairs.row_order.resize(keyed.size());
   for (std::size_t k = 0; k < keyed.size(); ++k) pairs.row_order[k] = std::get<2>(keyed[k]);

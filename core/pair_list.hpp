@@ -3,8 +3,9 @@
 // key(i) < key(j) (lower global id first), and only if at least one of the two bodies is owned:
 // a pair spanning two ranks is computed on both from identical inputs (DESIGN.md "Determinism").
 // Layout: CSR over pebbles i ("rows"), partners sorted by key; histories aligned to the pairs.
-// Canonical order: pass 1 visits the rows in `row_order`, sorted by (Morton code of the pebble's
-// position at the last rebuild on a lattice fixed in space, key), and adds each force into the
+// Canonical order: pass 1 visits the rows in `row_order`, sorted by (Morton code of the position
+// of the body's first pebble at the last rebuild on a lattice fixed in space, key), and adds each
+// force into the
 // two bodies' sums at once: the row's sum into side 1's body after the row, each pair's force
 // into side 2's body as it comes. A body's sum therefore takes its terms in an order set by
 // positions at the rebuild and keys only (every rank holds all pairs of its owned bodies), so it
@@ -96,8 +97,9 @@ void restore_histories(PairList& pairs, const PebbleStore& pebbles,
 // Morton code of a position on the lattice of 2^-12 m cells fixed in space (21 bits an axis,
 // +-256 m about the origin; beyond it clamped, which keeps the order canonical).
 std::uint64_t lattice_morton(const Vec3& x);
-// Sorts the rows by (lattice_morton of x_rebuild[i], key): x_rebuild holds every local pebble's
-// position at the last rebuild (the current ones at a rebuild, the checkpoint's at a restart).
+// Sorts the rows by (lattice_morton of x_rebuild at the first pebble of the row's body, key):
+// x_rebuild holds every local pebble's position at the last rebuild (the current ones at a
+// rebuild, the checkpoint's at a restart).
 void order_rows(PairList& pairs, const PebbleStore& pebbles, const std::vector<Vec3>& x_rebuild);
 
 }  // namespace dem::core

@@ -175,12 +175,14 @@ TEST_CASE("pair sums in canonical order: the same bits whatever the array order 
     CHECK(loaded > 40);
     CHECK(differ == 0);
   }
-  // And the rows are in the canonical order: (Morton code of the rebuild position, key).
+  // And the rows are in the canonical order: (Morton code of the rebuild position of the body's
+  // first pebble, key).
   const auto& pl = s.state.pairs;
   const auto& pb = s.state.pebbles;
+  auto code = [&](int i) { return dem::core::lattice_morton(pb.x[pb.body_first[pb.body[i]]]); };
   for (std::size_t k = 1; k < pl.row_order.size(); ++k) {
     const int i = pl.row_order[k - 1], j = pl.row_order[k];
-    const auto ci = dem::core::lattice_morton(pb.x[i]), cj = dem::core::lattice_morton(pb.x[j]);
+    const auto ci = code(i), cj = code(j);
     CHECK((ci < cj || (ci == cj && pb.key[i] < pb.key[j])));
   }
 }
