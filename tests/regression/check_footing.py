@@ -12,9 +12,9 @@ import json
 import os
 import sys
 
-# mini.toml: the largest footing pressure over the 24 mm. The coarse bed is noisy: four
-# realizations of the same physics (the sums taken in other orders, 2026-12-17 to 2026-12-20)
-# gave 0.385, 0.472, 0.238 and 0.572 MPa. The band holds them all, with room, and still fails a
+# mini.toml: the largest footing pressure over the 24 mm. The coarse bed is noisy: five
+# realizations (the sums taken in other orders, 2026-12-17 to 2026-12-20; the first before the
+# sheet's mend) gave 0.385, 0.472, 0.238, 0.572 and 0.353 MPa. The band holds them all, with room, and fails a
 # footing that does not load the bed or a pressure off by a factor of three.
 PRESSURE_RANGE_MPA = (0.15, 0.9)
 
