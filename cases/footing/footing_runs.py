@@ -14,13 +14,15 @@ GRID_RADIUS = 0.002  # the geogrid particles (cases/footing/make_case.py)
 
 
 def load_start_step(summary):
-    """The step at which the load stage began: the snapshot written then."""
+    """The step at which loading began, the snapshot written then: the stage `load` of a driven
+    run, or the first held load (`load_<P>kPa`, make_case.py ladder_stages) of a maintained-load
+    run."""
     steps = 0
     for st in summary["stages"]:
-        if st["name"] == "load":
+        if st["name"] == "load" or re.fullmatch(r"load_\d+kPa", st["name"]):
             return steps
         steps += st["steps"]
-    raise SystemExit(f"{summary['case']}: no stage named 'load'")
+    raise SystemExit(f"{summary['case']}: no stage named 'load' or 'load_<P>kPa'")
 
 
 def last_step(folder):
