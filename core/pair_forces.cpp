@@ -113,10 +113,11 @@ void compute_pair_forces(State& s) {
       }
       const int bj = partner_body[p];  // not pbody[j]: one dependent random load less
       const ContactLaw& law = s.laws.get(mi, pmat[j]);
-      // The contact point in the middle of the overlap (pair_contact, MODELS.md a.1).
+      // The contact point in the middle of the overlap (MODELS.md a.1), a1 along n from pebble i.
+      const PairContact c = pair_contact(xi, ri, d, rsum, dist);
       ContactGeometry g;
-      g.normal = d * (1.0 / dist);
-      g.overlap = rsum - dist;
+      g.normal = c.normal;
+      g.overlap = c.overlap;
       const Vec3& n = g.normal;
       const double a1 = ri - 0.5 * g.overlap, a2 = dist - a1;
       const Vec3 w2 = bw[bj];

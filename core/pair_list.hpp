@@ -30,8 +30,9 @@ struct KeyedHistory {
 };
 
 // Contact frame of two touching pebbles (MODELS.md a.1): unit normal i -> j, overlap and the
-// contact point in the middle of the overlap. Pass 1 and the contact output both use it, so the
-// point written out has the bits pass 1 used.
+// contact point in the middle of the overlap. Pass 1 and the contact output both use it: pass 1
+// takes its normal and overlap and forms the levers from them (the point lies ri - overlap / 2
+// along the normal from pebble i); the output writes the point.
 struct PairContact {
   Vec3 normal;
   double overlap;
