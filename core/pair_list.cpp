@@ -182,8 +182,9 @@ std::uint64_t lattice_morton(const Vec3& x) {
   std::uint64_t code = 0;
   for (int a = 0; a < 3; ++a) {
     const double c = std::floor(x[a] * kCellsPerMetre) + kHalf;
-    const double clamped = c < 0.0 ? 0.0 : (c > 2.0 * kHalf - 1.0 ? 2.0 * kHalf - 1.0 : c);
-    code |= spread_bits(static_cast<std::uint64_t>(clamped == clamped ? clamped : 0.0)) << a;
+    // Below the lattice, or NaN (!(c >= 0)), to its first cell; above it, to its last.
+    const double clamped = !(c >= 0.0) ? 0.0 : std::min(c, 2.0 * kHalf - 1.0);
+    code |= spread_bits(static_cast<std::uint64_t>(clamped)) << a;
   }
   return code;
 }
