@@ -72,7 +72,9 @@ std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
   if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
   if (d.method == "bricks") split = par::InitialSplit::bricks();
   // A forced split stays as it is.
-  const double rebalance = d.method == "metis" ? d.rebalance_threshold : 0.0;
+  par::RebalancePolicy rebalance;
+  if (d.method == "metis")
+    rebalance = {d.rebalance_threshold, d.time_rebalance_threshold, d.time_rebalance_window};
   try {
     return std::make_unique<par::MpiHalo>(
         comm, par::initial_partition(comm, state, reach, split, pending_positions(pending)), reach,

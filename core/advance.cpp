@@ -22,16 +22,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Times one stage; a stage of the rank's own work (work != nullptr) also adds to
+// State::work_seconds.
 class ScopedStage {
  public:
-  ScopedStage(StageTimers& t, Stage s) : timers_(t), stage_(s), start_(Clock::now()) {}
+  ScopedStage(StageTimers& t, Stage s, double* work = nullptr)
+      : timers_(t), stage_(s), work_(work), start_(Clock::now()) {}
   ~ScopedStage() {
-    timers_.add(stage_, std::chrono::duration<double>(Clock::now() - start_).count());
+    const double dt = std::chrono::duration<double>(Clock::now() - start_).count();
+    timers_.add(stage_, dt);
+    if (work_ != nullptr) *work_ += dt;
   }
 
  private:
   StageTimers& timers_;
   Stage stage_;
+  double* work_;
   Clock::time_point start_;
 };
 
@@ -263,7 +269,7 @@ void rebuild_for_restart(State& s, Halo& halo, Collectives& collectives,
 
 void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers) {
   {
-    ScopedStage t(timers, Stage::kPebbles);
+    ScopedStage t(timers, Stage::kPebbles, &s.work_seconds);
     update_pebble_positions(s.pebbles, s.bodies, s.templates, 0, s.bodies.n_owned);
   }
   double wall_moved = 0.0;
@@ -279,19 +285,19 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     update_pebble_positions(s.pebbles, s.bodies, s.templates, s.bodies.n_owned, s.bodies.size());
   }
   {
-    ScopedStage t(timers, Stage::kPairForces);
+    ScopedStage t(timers, Stage::kPairForces, &s.work_seconds);
     compute_pair_forces(s);
   }
   if (!s.bonds.bonds.empty()) {
-    ScopedStage t(timers, Stage::kBondForces);
+    ScopedStage t(timers, Stage::kBondForces, &s.work_seconds);
     compute_bond_forces(s);
   }
   {
-    ScopedStage t(timers, Stage::kWallForces);
+    ScopedStage t(timers, Stage::kWallForces, &s.work_seconds);
     compute_wall_forces(s);
   }
   {
-    ScopedStage t(timers, Stage::kGather);
+    ScopedStage t(timers, Stage::kGather, &s.work_seconds);
     gather_forces(s);
   }
   const bool servo = std::any_of(s.servos.begin(), s.servos.end(),
@@ -307,7 +313,7 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     collectives.throw_if_any(s.faults);
   }
   {
-    ScopedStage t(timers, Stage::kIntegrate);
+    ScopedStage t(timers, Stage::kIntegrate, &s.work_seconds);
     integrate(s);
     for (Wall& w : s.walls) w.advance(s.dt);
   }

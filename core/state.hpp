@@ -64,6 +64,11 @@ struct State {
   std::int64_t step = 0;
   std::int64_t rebuilds = 0;
   bool force_rebuild = true;
+  // This rank's wall seconds in its own work (pebble positions, forces, gather, integration),
+  // without the waits in collectives and halo exchanges: what a rebalance on measured time
+  // compares across ranks (parallel/mpi_halo.hpp). A measurement, not state: neither hashed nor
+  // checkpointed, and nothing in the dynamics reads it.
+  double work_seconds = 0.0;
   // Integrate the orientation of single spheres (PFC: "orientation tracking"). Off, a sphere's
   // quaternion keeps its initial value; nothing in the dynamics reads it (its one pebble sits at
   // its centre and its inertia is isotropic), only output does.

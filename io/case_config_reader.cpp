@@ -286,6 +286,14 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     c.decomposition.rebalance_threshold = t->number("rebalance_threshold", 1.2);
     t->require(c.decomposition.rebalance_threshold == 0.0 || c.decomposition.rebalance_threshold > 1.0,
                "rebalance_threshold", "must be > 1 (max/mean work per rank), or 0 to never rebalance");
+    c.decomposition.time_rebalance_threshold = t->number("time_rebalance_threshold", 0.0);
+    t->require(c.decomposition.time_rebalance_threshold == 0.0 ||
+                   c.decomposition.time_rebalance_threshold > 1.0,
+               "time_rebalance_threshold",
+               "must be > 1 (max/mean work seconds per rank), or 0 to never rebalance on time");
+    c.decomposition.time_rebalance_window = t->number("time_rebalance_window", 1.0);
+    t->require(c.decomposition.time_rebalance_window > 0.0, "time_rebalance_window",
+               "must be > 0 (work seconds a measurement spans)");
     t->finish();
   }
   top.finish();

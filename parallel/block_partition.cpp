@@ -28,6 +28,10 @@ constexpr std::int64_t kMaxTotalVertexWeight = std::int64_t{1} << 28;
 // Per-rank weights above this are refused, so the sum over ranks cannot overflow int64.
 constexpr std::int64_t kMaxLocalWeight = std::int64_t{1} << 40;
 
+std::vector<double> equal_shares(int nranks) {
+  return std::vector<double>(std::size_t(nranks), 1.0 / nranks);
+}
+
 InputError too_many_ranks(int nranks, std::int64_t blocks, const char* where) {
   return InputError(str(nranks, " ranks but only ", blocks, " blocks", where,
                         ": use fewer ranks, a larger domain or a smaller minimum block edge"));
@@ -103,7 +107,9 @@ struct MetisResult {
   std::vector<int> part;
 };
 
-MetisResult run_metis(BlockGraph& graph, int nparts, bool contiguous) {
+// shares: the target fraction of the work of each part (METIS's tpwgts; empty: equal parts).
+MetisResult run_metis(BlockGraph& graph, int nparts, bool contiguous,
+                      std::span<const double> shares) {
   idx_t options[METIS_NOPTIONS];
   const int rc_default = METIS_SetDefaultOptions(options);
   if (rc_default != METIS_OK)
@@ -115,10 +121,12 @@ MetisResult run_metis(BlockGraph& graph, int nparts, bool contiguous) {
 
   idx_t nvtxs = idx_t(graph.vwgt.size()), ncon = 1, parts = nparts, objval = 0;
   std::vector<idx_t> part(graph.vwgt.size(), 0);
+  std::vector<real_t> tpwgts(shares.begin(), shares.end());
   MetisResult result;
   result.rc = METIS_PartGraphKway(&nvtxs, &ncon, graph.xadj.data(), graph.adjncy.data(),
-                                  graph.vwgt.data(), nullptr, nullptr, &parts, nullptr, nullptr,
-                                  options, &objval, part.data());
+                                  graph.vwgt.data(), nullptr, nullptr, &parts,
+                                  tpwgts.empty() ? nullptr : tpwgts.data(), nullptr, options,
+                                  &objval, part.data());
   if (result.rc != METIS_OK) return result;
   for (const idx_t p : part) DEM_CHECK(p >= 0 && p < nparts, "METIS returned part ", p);
   result.part.assign(part.begin(), part.end());
@@ -179,12 +187,13 @@ bool parts_are_connected(const BlockGrid& grid, int nparts, const std::vector<in
 // Rank 0's share of partition(): contiguous parts, or plain k-way parts when METIS fails at
 // contiguous ones; then no part left empty. The method says whether the parts are connected.
 std::vector<int> partition_on_root(const BlockGrid& grid, std::span<const std::int64_t> weights,
-                                   int nparts, BlockPartition::Method& method) {
+                                   int nparts, std::span<const double> shares,
+                                   BlockPartition::Method& method) {
   BlockGraph graph = block_graph(grid, weights);
-  MetisResult result = run_metis(graph, nparts, true);
+  MetisResult result = run_metis(graph, nparts, true, shares);
   if (result.rc != METIS_OK) {
     const int rc_contiguous = result.rc;
-    result = run_metis(graph, nparts, false);
+    result = run_metis(graph, nparts, false, shares);
     if (result.rc != METIS_OK)
       throw core::RuntimeFault(str("METIS_PartGraphKway of ", grid.count(), " blocks into ", nparts,
                                    " parts returned ", metis_meaning(result.rc),
@@ -261,13 +270,26 @@ BlockGrid make_block_grid(const BlockGridRequest& request) {
 }
 
 BlockPartition BlockPartition::partition(MPI_Comm comm, const BlockGrid& grid,
-                                         std::span<const std::int64_t> local_weights) {
+                                         std::span<const std::int64_t> local_weights,
+                                         std::span<const double> shares) {
   int rank = 0, size = 1;
   check_mpi(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   check_mpi(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   check_grid(grid);
   const int nblocks = grid.count();
   if (size > nblocks) throw too_many_ranks(size, nblocks, "");
+  std::vector<double> target = equal_shares(size);
+  if (!shares.empty()) {
+    // The same shares on every rank (the caller derives them from gathered values).
+    DEM_CHECK(shares.size() == std::size_t(size), "partition: ", shares.size(), " shares for ",
+              size, " ranks");
+    double total = 0.0;
+    for (const double f : shares) {
+      DEM_CHECK(std::isfinite(f) && f > 0.0, "partition: a rank's share of the work is ", f);
+      total += f;
+    }
+    for (int r = 0; r < size; ++r) target[r] = shares[r] / total;
+  }
 
   // One rank's wrong weights would leave the others in the Allreduce: agree first.
   bool bad = local_weights.size() != std::size_t(nblocks);
@@ -280,7 +302,7 @@ BlockPartition BlockPartition::partition(MPI_Comm comm, const BlockGrid& grid,
                                    " weights in [0, ", kMaxLocalWeight, "]; rank ", rank,
                                    bad ? " did not" : " did, another rank did not"));
   if (size == 1)
-    return BlockPartition(grid, 1, std::vector<int>(nblocks, 0), Method::single_rank, 0);
+    return BlockPartition(grid, 1, std::vector<int>(nblocks, 0), Method::single_rank, 0, target);
 
   std::vector<std::int64_t> weights(nblocks);
   check_mpi(
@@ -295,7 +317,8 @@ BlockPartition BlockPartition::partition(MPI_Comm comm, const BlockGrid& grid,
   if (rank == 0) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      owner = partition_on_root(grid, weights, size, method);
+      owner = partition_on_root(grid, weights, size,
+                                shares.empty() ? std::span<const double>{} : target, method);
     } catch (const std::exception& error) {
       failure = error.what();
       if (failure.empty()) failure = "METIS partition failed";
@@ -313,7 +336,7 @@ BlockPartition BlockPartition::partition(MPI_Comm comm, const BlockGrid& grid,
   }
   check_mpi(MPI_Bcast(owner.data(), nblocks, MPI_INT, 0, comm), "MPI_Bcast(block owners)");
   return BlockPartition(grid, size, std::move(owner), Method(header[1]),
-                        std::bit_cast<double>(header[2]));
+                        std::bit_cast<double>(header[2]), std::move(target));
 }
 
 BlockPartition BlockPartition::slabs(int nranks, const BlockGrid& grid, int axis) {
@@ -325,7 +348,7 @@ BlockPartition BlockPartition::slabs(int nranks, const BlockGrid& grid, int axis
   std::vector<int> owner(grid.count());
   for (int b = 0; b < grid.count(); ++b)
     owner[b] = static_cast<int>(std::int64_t(grid.cell(b)[axis]) * nranks / layers);
-  return BlockPartition(grid, nranks, std::move(owner), Method::slabs, 0.0);
+  return BlockPartition(grid, nranks, std::move(owner), Method::slabs, 0.0, equal_shares(nranks));
 }
 
 BlockPartition BlockPartition::bricks(int nranks, const BlockGrid& grid) {
@@ -355,7 +378,7 @@ BlockPartition BlockPartition::bricks(int nranks, const BlockGrid& grid) {
       brick[d] = static_cast<int>(std::int64_t(c[d]) * best[d] / grid.dims[d]);
     owner[b] = (brick[2] * best[1] + brick[1]) * best[0] + brick[0];
   }
-  return BlockPartition(grid, nranks, std::move(owner), Method::bricks, 0.0);
+  return BlockPartition(grid, nranks, std::move(owner), Method::bricks, 0.0, equal_shares(nranks));
 }
 
 std::int64_t BlockPartition::edge_cut() const {
@@ -396,8 +419,10 @@ double BlockPartition::imbalance(std::span<const std::int64_t> global_weights) c
     total += global_weights[b];
   }
   if (total == 0) return 1.0;
-  const std::int64_t heaviest = *std::max_element(per_rank.begin(), per_rank.end());
-  return double(heaviest) * nranks_ / double(total);
+  double worst = 0.0;  // the same operations on every rank, so the same bits
+  for (int r = 0; r < nranks_; ++r)
+    worst = std::max(worst, double(per_rank[r]) / (shares_[r] * double(total)));
+  return worst;
 }
 
 }  // namespace dem::par

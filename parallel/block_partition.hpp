@@ -10,9 +10,9 @@
 // BlockPartition: the owner (rank) of every block. partition() is collective: the per-block work
 // of every rank is summed exactly (integer MPI_Allreduce), rank 0 partitions the block graph
 // (26-neighbourhood, vertex weight = 32 x work + 1 so empty blocks count but weigh little, edge
-// weight 1) with
-// METIS_PartGraphKway (fixed seed, contiguous parts where METIS manages, else plain k-way; a part
-// METIS leaves empty takes one peripheral block of the largest part) and broadcasts the owners,
+// weight 1) with METIS_PartGraphKway (target part weights = the shares, equal unless given;
+// fixed seed, contiguous parts where METIS manages, else plain k-way; a part METIS leaves empty
+// takes one peripheral block of the largest part) and broadcasts the owners,
 // so every rank holds the same vector; the same inputs give the same partition on every run.
 // method() is metis_contiguous only when every part was checked to be connected. slabs() is a
 // forced split by block index along one axis (for tests of partition independence). Errors are
@@ -75,9 +75,12 @@ class BlockPartition {
   enum class Method { single_rank, metis_contiguous, metis, slabs, bricks };
 
   // Collective over comm. local_weights: this rank's measured work per block (>= 0, one entry per
-  // block of grid on every rank), e.g. the pebbles it owns in each block.
+  // block of grid on every rank), e.g. the pebbles it owns in each block. shares: the fraction of
+  // the total weight each rank is to get (> 0, normalised here; the same on every rank), e.g. in
+  // proportion to its measured speed; empty: equal shares.
   static BlockPartition partition(MPI_Comm comm, const BlockGrid& grid,
-                                  std::span<const std::int64_t> local_weights);
+                                  std::span<const std::int64_t> local_weights,
+                                  std::span<const double> shares = {});
   // Block b goes to rank floor(index of b along axis * nranks / dims[axis]). Not collective.
   static BlockPartition slabs(int nranks, const BlockGrid& grid, int axis);
   // A regular brick grid px x py x pz = nranks (the factorisation with the least cut area that
@@ -95,7 +98,11 @@ class BlockPartition {
   std::vector<int> neighbour_ranks(int rank) const;
   // Adjacent (26-neighbourhood) block pairs owned by different ranks, each pair once.
   std::int64_t edge_cut() const;
-  // max / mean over ranks of the summed weights of their blocks (1 when all weights are 0).
+  // The fraction of the weight each rank was given (sums to 1; equal unless partition() got
+  // shares).
+  const std::vector<double>& shares() const { return shares_; }
+  // max over ranks of (summed weights of its blocks) / (its share x total weight): max / mean
+  // for equal shares; 1 when all weights are 0.
   double imbalance(std::span<const std::int64_t> global_weights) const;
 
   Method method() const { return method_; }
@@ -108,18 +115,20 @@ class BlockPartition {
 
  private:
   BlockPartition(const BlockGrid& grid, int nranks, std::vector<int> owner, Method method,
-                 double seconds)
+                 double seconds, std::vector<double> shares)
       : grid_(grid),
         nranks_(nranks),
         owner_(std::move(owner)),
         method_(method),
-        partition_seconds_(seconds) {}
+        partition_seconds_(seconds),
+        shares_(std::move(shares)) {}
 
   BlockGrid grid_;
   int nranks_ = 1;
   std::vector<int> owner_;
   Method method_ = Method::single_rank;
   double partition_seconds_ = 0.0;
+  std::vector<double> shares_;
 };
 
 template <typename Visit>

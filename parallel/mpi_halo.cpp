@@ -1,7 +1,9 @@
 #include "parallel/mpi_halo.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <span>
 #include <type_traits>
 
 #include "parallel/body_record.hpp"
@@ -38,9 +40,8 @@ double distance_to_block(const BlockGrid& g, int block, const Vec3& x) {
 
 }  // namespace
 
-MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach,
-                 double rebalance_threshold)
-    : partition_(std::move(partition)), reach_(reach), rebalance_threshold_(rebalance_threshold) {
+MpiHalo::MpiHalo(MPI_Comm comm, BlockPartition partition, double reach, RebalancePolicy rebalance)
+    : partition_(std::move(partition)), reach_(reach), policy_(rebalance) {
   check_mpi(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
   check_mpi(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
   check_mpi(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
@@ -70,6 +71,9 @@ MpiHalo::~MpiHalo() {
 
 core::HaloStats MpiHalo::stats() const {
   core::HaloStats s{bytes_sent_, messages_sent_, rebalances_, imbalance_before_, imbalance_after_};
+  s.time_rebalances = time_rebalances_;
+  s.last_work_imbalance = last_work_imbalance_;
+  s.share = rank_ < int(partition_.shares().size()) ? partition_.shares()[rank_] : 1.0;
   s.ghosts = ghosts_;
   s.neighbours = static_cast<std::int64_t>(peers_.size());
   s.blocks = partition_.grid().count();
@@ -77,9 +81,11 @@ core::HaloStats MpiHalo::stats() const {
   return s;
 }
 
-// Work per rank = owned pebbles (exact integers, so the decision is the same on every rank).
+// Pebbles per block are exact integers and the work seconds are gathered, so every rank holds
+// the same inputs and makes the same decision (RebalancePolicy).
 bool MpiHalo::rebalance_if_needed(const core::State& s) {
-  if (rebalance_threshold_ <= 1.0 || first_migration_) return false;
+  const bool by_pebbles = policy_.pebble_threshold > 1.0, by_time = policy_.time_threshold > 1.0;
+  if ((!by_pebbles && !by_time) || first_migration_) return false;
   const BlockGrid& grid = partition_.grid();
   std::vector<std::int64_t> weights(grid.count(), 0);
   for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
@@ -88,14 +94,63 @@ bool MpiHalo::rebalance_if_needed(const core::State& s) {
   check_mpi(MPI_Allreduce(weights.data(), global.data(), static_cast<int>(weights.size()),
                           MPI_INT64_T, MPI_SUM, comm_),
             "MPI_Allreduce(block weights)");
+  std::vector<std::int64_t> rank_pebbles(size_, 0);
+  for (std::size_t b = 0; b < global.size(); ++b) rank_pebbles[partition_.owner()[b]] += global[b];
   const double before = partition_.imbalance(global);
-  if (before <= rebalance_threshold_) return false;
-  partition_ = BlockPartition::partition(comm_, grid, weights);
+  const std::vector<double> timed =
+      by_time ? shares_by_time(s, rank_pebbles) : std::vector<double>{};
+  if (timed.empty() && !(by_pebbles && before > policy_.pebble_threshold)) return false;
+  partition_ = BlockPartition::partition(comm_, grid, weights,
+                                         timed.empty() ? partition_.shares() : timed);
   build_neighbourhood();
   imbalance_before_ = before;
   imbalance_after_ = partition_.imbalance(global);
   ++rebalances_;
+  if (!timed.empty()) ++time_rebalances_;
   return true;
+}
+
+std::vector<double> MpiHalo::shares_by_time(const core::State& s,
+                                            std::span<const std::int64_t> rank_pebbles) {
+  const double mine = s.work_seconds - window_start_;
+  std::vector<double> seconds(size_);
+  check_mpi(MPI_Allgather(&mine, 1, MPI_DOUBLE, seconds.data(), 1, MPI_DOUBLE, comm_),
+            "MPI_Allgather(work seconds)");
+  double total = 0.0, slowest = 0.0;
+  for (const double t : seconds) {
+    total += t;
+    slowest = std::max(slowest, t);
+  }
+  const double mean = total / size_;
+  if (!(mean >= policy_.time_window_seconds)) return {};  // the window is still too short
+  window_start_ = s.work_seconds;
+  last_work_imbalance_ = slowest / mean;
+  if (!(last_work_imbalance_ > policy_.time_threshold)) return {};
+  // Speed = owned pebbles per work second. A rank with no pebbles or no time has no measure and
+  // gets the mean speed; speeds are kept within a factor 4 of the mean, so one odd window (a
+  // rank descheduled on an oversubscribed node) cannot starve or flood a rank.
+  std::vector<double> speed(size_, 0.0);
+  double sum = 0.0;
+  int measured = 0;
+  for (int r = 0; r < size_; ++r)
+    if (rank_pebbles[r] > 0 && seconds[r] > 0.0) {
+      speed[r] = double(rank_pebbles[r]) / seconds[r];
+      sum += speed[r];
+      ++measured;
+    }
+  if (measured == 0) return {};
+  const double mean_speed = sum / measured;
+  double total_speed = 0.0;
+  for (double& v : speed) {
+    v = v > 0.0 ? std::clamp(v, 0.25 * mean_speed, 4.0 * mean_speed) : mean_speed;
+    total_speed += v;
+  }
+  // Half a step (in the logarithm) from the present shares toward the measured ones: where the
+  // cost per pebble varies in space (a dense layer, a bonded sheet), a rank given more pebbles
+  // also gets others of another cost, and the full step overshoots and flips back and forth.
+  const std::vector<double>& now = partition_.shares();
+  for (int r = 0; r < size_; ++r) speed[r] = std::sqrt(now[r] * speed[r] / total_speed);
+  return speed;  // BlockPartition::partition normalises
 }
 
 void MpiHalo::migrate(core::State& s) {

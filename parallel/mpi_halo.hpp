@@ -22,13 +22,28 @@
 
 namespace dem::par {
 
+// When a migration re-partitions the blocks (METIS, vertex weights = owned pebbles per block).
+// Two triggers, each decided from values every rank holds alike, so every rank decides the same:
+//   pebbles: a rank's owned pebbles over its share of them (max over ranks) > pebble_threshold;
+//   time:    over a window of at least time_window_seconds of work (mean over ranks), a rank's
+//            work seconds (State::work_seconds: its own computation, no waits) over the mean >
+//            time_threshold. The shares then move half-way (geometrically) toward each rank's
+//            measured speed (owned pebbles per work second), so a slower core gets fewer
+//            pebbles; a pebble rebalance keeps the shares. Costs that vary in space (a bonded
+//            sheet) it chases rather than balances: shares cannot say which blocks cost more.
+// A threshold <= 1 turns its trigger off. The partition never changes results (DESIGN.md
+// "Determinism"), so a decision on timings costs reproducibility nothing.
+struct RebalancePolicy {
+  double pebble_threshold = 0.0;
+  double time_threshold = 0.0;
+  double time_window_seconds = 1.0;
+};
+
 class MpiHalo final : public core::Halo {
  public:
   // reach: the largest centre distance at which two bodies can interact before the next rebuild
   // (2 x largest bounding radius + skin).
-  // rebalance_threshold > 1: at a migration, when max/mean of the owned pebbles per rank exceeds
-  // it, the blocks are re-partitioned (METIS, weights = owned pebbles per block); 0: never.
-  MpiHalo(MPI_Comm comm, BlockPartition partition, double reach, double rebalance_threshold = 0.0);
+  MpiHalo(MPI_Comm comm, BlockPartition partition, double reach, RebalancePolicy rebalance = {});
   ~MpiHalo() override;
   MpiHalo(const MpiHalo&) = delete;
   MpiHalo& operator=(const MpiHalo&) = delete;
@@ -45,15 +60,20 @@ class MpiHalo final : public core::Halo {
   int rank_ = 0, size_ = 1;
   BlockPartition partition_;
   bool rebalance_if_needed(const core::State& state);  // true when it re-partitioned
+  // The time trigger: the new shares when it fires, else empty (collective when on).
+  std::vector<double> shares_by_time(const core::State& state,
+                                     std::span<const std::int64_t> rank_pebbles);
   void build_neighbourhood();
   MPI_Comm graph_ = MPI_COMM_NULL;  // neighbours only
   std::vector<int> peers_;          // neighbour ranks, increasing
 
   double reach_;
-  double rebalance_threshold_;
+  RebalancePolicy policy_;
   bool first_migration_ = true;
-  std::int64_t rebalances_ = 0;
+  std::int64_t rebalances_ = 0, time_rebalances_ = 0;
   double imbalance_before_ = 1.0, imbalance_after_ = 1.0;
+  double window_start_ = 0.0;         // State::work_seconds when the time window began
+  double last_work_imbalance_ = 1.0;  // max/mean work seconds over the last window measured
   std::vector<std::vector<int>> export_lists_;  // per rank: owned body indices sent as ghosts
   std::vector<int> import_counts_;              // per rank: ghosts received
   std::int64_t bytes_sent_ = 0, messages_sent_ = 0, ghosts_ = 0;

@@ -26,10 +26,11 @@ add_test(NAME equivalence_clump_bed_np1_np2_np3
                  ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.toml 1 2 3 2:slabs:z 3:slabs:x
                  2>2@1000 1>2@6000)
 # A geogrid sheet (parallel bonds) pulled apart under falling spheres, bonds breaking: bonds
-# spanning ranks, migrating with their bodies.
+# spanning ranks, migrating with their bodies; 3:time re-partitions on measured time at nearly
+# every rebuild.
 add_test(NAME equivalence_bonded_sheet_np1_np2_np3
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_equivalence.sh $<TARGET_FILE:dem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml 1 2 3 2:slabs:x 3:slabs:y
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bonded_sheet.toml 1 2 3 2:slabs:x 3:slabs:y 3:time
                  1>2@2500 2>3@4000)
 set_tests_properties(equivalence_default_case_np1_vs_np2 equivalence_ranks_and_partitions_np1_np2_np3
                      equivalence_clump_bed_np1_np2_np3 equivalence_bonded_sheet_np1_np2_np3

@@ -4,7 +4,8 @@
 # the same results in summary.json and the same series.csv (but for the rank-dependent imbalance
 # column). Usage:
 #   check_equivalence.sh DEM CASE.toml CONFIG CONFIG ... -- [--set ...]
-# CONFIG: "NP" or "NP:slabs:AXIS" (a forced slab partition), or "NP1>NP2@K": run on NP1 ranks to
+# CONFIG: "NP" or "NP:slabs:AXIS" (a forced slab partition), "NP:time" (METIS re-partitioning on
+# measured time at nearly every rebuild; fails if it never did), or "NP1>NP2@K": run on NP1 ranks to
 # global step K (--stop-at-step: checkpoint and exit), then continue with --restart latest on
 # NP2 ranks. The first configuration is the reference.
 set -euo pipefail
@@ -28,6 +29,12 @@ for c in "${configs[@]}"; do
       grep -q "^dem: checkpoint written at step $at " "$work/$tag.log" && [ ! -e "$work/$tag/done" ] ||
         { echo "FAIL: $c did not stop at a checkpoint at step $at"; cat "$work/$tag.log"; exit 1; }
       run "$tag" "$c (restart)" "$np2" --restart latest "$@" ;;
+    *:time)  # re-partition on measured time at nearly every rebuild (timing noise fires it)
+      run "$tag" "$c" "${c%%:*}" "$@" --set decomposition.time_rebalance_threshold=1.0001 \
+          --set decomposition.time_rebalance_window=0.001
+      python3 -c "import json, sys; h = json.load(open(sys.argv[1]))['halo']; \
+sys.exit(0 if h['time_rebalances'] > 0 else 'FAIL: $c made no rebalance on time')" \
+          "$work/$tag/summary.json" ;;
     *:slabs:*)
       run "$tag" "$c" "${c%%:*}" "$@" --set decomposition.method='"slabs"' \
           --set "decomposition.slab_axis=\"${c##*:}\"" ;;

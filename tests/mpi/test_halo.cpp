@@ -580,7 +580,7 @@ void run_migration_scenario(int slab_axis, double rebalance) {
   for (Gid g = 1; g <= n; ++g) r_max = std::max(r_max, radius_of(g));
   CHECK(reach == 2.0 * r_max + kSkin);
   par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(slab_axis)),
-                    reach, rebalance);
+                    reach, par::RebalancePolicy{rebalance});
   int owners_seen = 0;  // over all epochs: how often a rank owned nothing
   for (int epoch = 0; epoch < kEpochs; ++epoch) {
     INFO("epoch " << epoch);
@@ -767,22 +767,26 @@ TEST_CASE(
   CHECK(want.rebuilds > 20);  // bodies move: many rebuilds, hence migrations
   CHECK(want.contacts > 0);
   // The gas settles to the bottom: z slabs and the initial METIS parts become unbalanced, so the
-  // rebalancing variants re-partition during the run.
+  // rebalancing variants re-partition during the run. The last variant re-partitions on measured
+  // time at nearly every rebuild (a threshold of 1.0001 over windows of 0.1 ms: timing noise
+  // fires it), with shares that change each time, and must still give the one-process bits.
   struct Variant {
     int slab_axis;
     double rebalance;
+    double time_threshold = 0.0;
   };
   for (const Variant v :
        {Variant{-1, 0.0}, Variant{0, 0.0}, Variant{1, 0.0}, Variant{3, 0.0}, Variant{-1, 1.1},
-        Variant{2, 1.1}}) {
+        Variant{2, 1.1}, Variant{-1, 0.0, 1.0001}}) {
     DYNAMIC_SECTION("on " << world_size() << " ranks, " << split_name(v.slab_axis)
-                          << (v.rebalance > 0.0 ? ", rebalancing" : "")) {
+                          << (v.rebalance > 0.0 ? ", rebalancing" : "")
+                          << (v.time_threshold > 0.0 ? ", rebalancing on time noise" : "")) {
       core::State s = make_gas(kGas, true, false);
       par::MpiCollectives col(MPI_COMM_WORLD);
       const double reach = par::interaction_reach(s, col);
       par::MpiHalo halo(MPI_COMM_WORLD,
                         par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(v.slab_axis)), reach,
-                        v.rebalance);
+                        par::RebalancePolicy{v.rebalance, v.time_threshold, 1e-4});
       core::rebuild(s, halo, col);
       const std::vector<int> owner_start = owners(s, n);
       const RunResult got = run_dynamics(s, halo, col, kSteps);
@@ -802,8 +806,64 @@ TEST_CASE(
       // The z slabs surely go out of balance as the gas settles (METIS parts may not: on 2 ranks
       // they split across z).
       if (world_size() > 1 && v.rebalance > 0.0 && v.slab_axis == 2) CHECK(stats.rebalances > 0);
-      if (v.rebalance == 0.0) CHECK(stats.rebalances == 0);
+      if (v.rebalance == 0.0 && v.time_threshold == 0.0) CHECK(stats.rebalances == 0);
+      if (world_size() > 1 && v.time_threshold > 0.0) CHECK(stats.time_rebalances > 2);
+      if (world_size() == 1 || v.time_threshold == 0.0) CHECK(stats.time_rebalances == 0);
       check_same_run(got, want);
+    }
+  }
+}
+
+TEST_CASE(
+    "a rebalance on measured time gives each rank pebbles in proportion to its speed, and only "
+    "once a window of work has been measured",
+    "[mpi][halo]") {
+  const int rank = world_rank(), size = world_size();
+  core::State s = make_gas(kGas, true, false);
+  par::MpiCollectives col(MPI_COMM_WORLD);
+  const double reach = par::interaction_reach(s, col);
+  par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach), reach,
+                    par::RebalancePolicy{0.0, 1.1, 0.5});
+  core::rebuild(s, halo, col);
+  const double total = double(col.sum(static_cast<std::int64_t>(s.bodies.n_owned)));
+  DYNAMIC_SECTION("on " << size << " ranks") {
+    // Half a window, rank 0 seemingly three times slower: no decision yet.
+    s.work_seconds = rank == 0 ? 0.3 : 0.1;
+    core::rebuild(s, halo, col);
+    CHECK(halo.stats().rebalances == 0);
+    // A full window (mean 0.6 s on 2 ranks): rank 0 took 3 s for what the others did in 1 s.
+    s.work_seconds = rank == 0 ? 3.0 : 1.0;
+    const std::vector<double> owned_before =
+        col.gather_all(std::vector<double>{double(s.bodies.n_owned)});
+    core::rebuild(s, halo, col);
+    const core::HaloStats stats = halo.stats();
+    if (size == 1) {
+      CHECK(stats.rebalances == 0);
+      CHECK(stats.share == 1.0);
+    } else {
+      CHECK(stats.rebalances == 1);
+      CHECK(stats.time_rebalances == 1);
+      CHECK_THAT(stats.last_work_imbalance,
+                 Catch::Matchers::WithinRel(3.0 / ((3.0 + size - 1) / size), 1e-12));
+      // Speed = owned pebbles / work seconds; shares in proportion.
+      std::vector<double> speed(size);
+      double sum = 0.0;
+      for (int r = 0; r < size; ++r) sum += speed[r] = owned_before[r] / (r == 0 ? 3.0 : 1.0);
+      const std::vector<double>& shares = halo.partition().shares();
+      REQUIRE(shares.size() == std::size_t(size));
+      for (int r = 0; r < size; ++r)
+        CHECK_THAT(shares[r], Catch::Matchers::WithinRel(speed[r] / sum, 1e-12));
+      // METIS meets the shares within its 5 % tolerance (plus a block's worth).
+      const double mine = double(s.bodies.n_owned) / total;
+      INFO("rank " << rank << " owns " << mine << " of the bodies, its share " << shares[rank]);
+      CHECK(mine <= 1.1 * shares[rank]);
+      CHECK(mine >= 0.8 * shares[rank]);
+      CHECK(double(col.sum(static_cast<std::int64_t>(s.bodies.n_owned))) == total);
+      // The next window has just begun: another rebuild does not re-partition, even though the
+      // pebbles are now far from equal (the pebble trigger is off; it would measure them against
+      // the shares).
+      core::rebuild(s, halo, col);
+      CHECK(halo.stats().rebalances == 1);
     }
   }
 }
@@ -865,7 +925,7 @@ TEST_CASE(
     par::MpiCollectives col(MPI_COMM_WORLD);
     const double reach = par::interaction_reach(s, col);
     par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach, split_of(-1)),
-                      reach, 1.1);
+                      reach, par::RebalancePolicy{1.1});
     core::rebuild(s, halo, col);
     check_same_run(run_dynamics(s, halo, col, 500), want);
     std::int64_t held = 0, far = 0;
