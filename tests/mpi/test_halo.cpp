@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <catch2/catch.hpp>
 
 #include "mpi_test_main.hpp"
@@ -815,8 +816,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "a rebalance on measured time gives each rank pebbles in proportion to its speed, and only "
-    "once a window of work has been measured",
+    "a rebalance on measured time moves each rank's share of the pebbles half-way toward its "
+    "speed, and only once a window of work has been measured",
     "[mpi][halo]") {
   const int rank = world_rank(), size = world_size();
   core::State s = make_gas(kGas, true, false);
@@ -845,14 +846,17 @@ TEST_CASE(
       CHECK(stats.time_rebalances == 1);
       CHECK_THAT(stats.last_work_imbalance,
                  Catch::Matchers::WithinRel(3.0 / ((3.0 + size - 1) / size), 1e-12));
-      // Speed = owned pebbles / work seconds; shares in proportion.
-      std::vector<double> speed(size);
-      double sum = 0.0;
+      // Speed = owned pebbles / work seconds; the shares go half-way (geometric mean) from the
+      // equal ones to those in proportion to the speeds.
+      std::vector<double> speed(size), want(size);
+      double sum = 0.0, norm = 0.0;
       for (int r = 0; r < size; ++r) sum += speed[r] = owned_before[r] / (r == 0 ? 3.0 : 1.0);
+      for (int r = 0; r < size; ++r) norm += want[r] = std::sqrt(speed[r] / sum / size);
       const std::vector<double>& shares = halo.partition().shares();
       REQUIRE(shares.size() == std::size_t(size));
       for (int r = 0; r < size; ++r)
-        CHECK_THAT(shares[r], Catch::Matchers::WithinRel(speed[r] / sum, 1e-12));
+        CHECK_THAT(shares[r], Catch::Matchers::WithinRel(want[r] / norm, 1e-12));
+      CHECK(shares[0] < 0.8 / size);  // the slow rank gets clearly less than an equal share
       // METIS meets the shares within its 5 % tolerance (plus a block's worth).
       const double mine = double(s.bodies.n_owned) / total;
       INFO("rank " << rank << " owns " << mine << " of the bodies, its share " << shares[rank]);
