@@ -217,8 +217,8 @@ struct DecompositionConfig {
   std::string method = "metis";  // metis | slabs (forced, equivalence tests) | bricks (baseline)
   int slab_axis = 2;             // 0 x, 1 y, 2 z
   double rebalance_threshold = 1.2;  // max/mean owned pebbles that triggers a re-partition; 0 off
-  // max/mean work seconds per rank over a window that triggers one with shares in proportion to
-  // the measured speeds (parallel/mpi_halo.hpp RebalancePolicy); 0 off. Off by default: it
+  // max/mean work seconds per rank over a window that triggers one with shares moved half-way
+  // toward the measured speeds (parallel/mpi_halo.hpp RebalancePolicy); 0 off. Off by default: it
   // suits ranks of unequal speed, not work whose cost per pebble varies in space (docs/CONFIG.md)
   double time_rebalance_threshold = 0.0;
   double time_rebalance_window = 1.0;  // work seconds (mean over ranks) a measurement spans
