@@ -409,15 +409,19 @@ std::vector<int> BlockPartition::neighbour_ranks(int rank) const {
   return ranks;
 }
 
-double BlockPartition::imbalance(std::span<const std::int64_t> global_weights) const {
-  DEM_CHECK(global_weights.size() == owner_.size(), "imbalance: ", global_weights.size(),
+std::vector<std::int64_t> BlockPartition::rank_weights(
+    std::span<const std::int64_t> global_weights) const {
+  DEM_CHECK(global_weights.size() == owner_.size(), "rank_weights: ", global_weights.size(),
             " weights for ", owner_.size(), " blocks");
   std::vector<std::int64_t> per_rank(nranks_, 0);
+  for (std::size_t b = 0; b < owner_.size(); ++b) per_rank[owner_[b]] += global_weights[b];
+  return per_rank;
+}
+
+double BlockPartition::imbalance(std::span<const std::int64_t> global_weights) const {
+  const std::vector<std::int64_t> per_rank = rank_weights(global_weights);
   std::int64_t total = 0;
-  for (std::size_t b = 0; b < owner_.size(); ++b) {
-    per_rank[owner_[b]] += global_weights[b];
-    total += global_weights[b];
-  }
+  for (const std::int64_t w : per_rank) total += w;
   if (total == 0) return 1.0;
   double worst = 0.0;  // the same operations on every rank, so the same bits
   for (int r = 0; r < nranks_; ++r)

@@ -101,6 +101,8 @@ class BlockPartition {
   // The fraction of the weight each rank was given (sums to 1; equal unless partition() got
   // shares).
   const std::vector<double>& shares() const { return shares_; }
+  // Per rank, the summed weights of its blocks.
+  std::vector<std::int64_t> rank_weights(std::span<const std::int64_t> global_weights) const;
   // max over ranks of (summed weights of its blocks) / (its share x total weight): max / mean
   // for equal shares; 1 when all weights are 0.
   double imbalance(std::span<const std::int64_t> global_weights) const;

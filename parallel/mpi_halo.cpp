@@ -94,8 +94,7 @@ bool MpiHalo::rebalance_if_needed(const core::State& s) {
   check_mpi(MPI_Allreduce(weights.data(), global.data(), static_cast<int>(weights.size()),
                           MPI_INT64_T, MPI_SUM, comm_),
             "MPI_Allreduce(block weights)");
-  std::vector<std::int64_t> rank_pebbles(size_, 0);
-  for (std::size_t b = 0; b < global.size(); ++b) rank_pebbles[partition_.owner()[b]] += global[b];
+  const std::vector<std::int64_t> rank_pebbles = partition_.rank_weights(global);
   const double before = partition_.imbalance(global);
   const std::vector<double> timed =
       by_time ? shares_by_time(s, rank_pebbles) : std::vector<double>{};
