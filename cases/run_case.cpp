@@ -68,13 +68,13 @@ std::unique_ptr<core::Halo> make_halo(MPI_Comm comm, core::Collectives& col,
   if (col.size() == 1) return std::make_unique<par::SingleRankHalo>();
   const io::DecompositionConfig& d = c.decomposition;
   const double reach = planned_reach(c, state, pending, col) + extra_reach;
-  par::InitialSplit split = par::InitialSplit::metis();
+  par::InitialSplit split = par::InitialSplit::metis(d.cost);
   if (d.method == "slabs") split = par::InitialSplit::slabs(d.slab_axis);
   if (d.method == "bricks") split = par::InitialSplit::bricks();
   // A forced split stays as it is.
   par::RebalancePolicy rebalance;
   if (d.method == "metis")
-    rebalance = {d.rebalance_threshold, d.time_rebalance_threshold, d.time_rebalance_window};
+    rebalance = {d.rebalance_threshold, d.time_rebalance_threshold, d.time_rebalance_window, d.cost};
   try {
     return std::make_unique<par::MpiHalo>(
         comm, par::initial_partition(comm, state, reach, split, pending_positions(pending)), reach,

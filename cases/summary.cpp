@@ -104,8 +104,15 @@ json make_summary(const io::CaseConfig& c, const core::State& s,
                      {"radius", w.radius}});
   j["walls"] = walls;
   j["timers"] = timer_table(timers, col);
+  // Over this job, all ranks: the timers over these measure each item's cost (bench/balance).
+  const core::WorkItems& items = s.work_items;
+  j["work_items"] = {{"body_steps", col.sum(items.body_steps)},
+                     {"pebble_steps", col.sum(items.pebble_steps)},
+                     {"pair_steps", col.sum(items.pair_steps)},
+                     {"bond_steps", col.sum(items.bond_steps)}};
   j["halo"] = {{"bytes_sent", col.sum(halo.bytes_sent)},
                {"messages_sent", col.sum(halo.messages_sent)},
+               {"balance", c.decomposition.balance},
                {"rebalances", halo.rebalances},
                {"last_imbalance_before", halo.last_imbalance_before},
                {"last_imbalance_after", halo.last_imbalance_after},

@@ -320,6 +320,11 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
   s.time += s.dt;
   s.dt_prev = s.dt;
   ++s.step;
+  WorkItems& items = s.work_items;
+  items.body_steps += static_cast<std::int64_t>(s.bodies.n_owned);
+  items.pebble_steps += static_cast<std::int64_t>(s.pebbles.n_owned);
+  items.pair_steps += static_cast<std::int64_t>(s.pairs.size());
+  items.bond_steps += static_cast<std::int64_t>(s.bonds.size());
 }
 
 }  // namespace dem::core

@@ -38,11 +38,12 @@ class Collectives {
 struct HaloStats {
   std::int64_t bytes_sent = 0, messages_sent = 0;
   std::int64_t rebalances = 0;
-  // Owned pebbles over the rank's share of them, max over ranks (max/mean for equal shares).
+  // Modelled work (parallel/block_work.hpp) over the rank's share of it, max over ranks
+  // (max/mean for equal shares).
   double last_imbalance_before = 1.0, last_imbalance_after = 1.0;
   std::int64_t time_rebalances = 0;  // of the rebalances, those on measured time
   double last_work_imbalance = 1.0;  // max/mean work seconds over the last window measured
-  double share = 1.0;                // this rank's share of the pebbles
+  double share = 1.0;                // this rank's share of the modelled work
   std::int64_t ghosts = 0;      // ghost bodies held now
   std::int64_t neighbours = 0;  // ranks exchanged with
   std::int64_t blocks = 0, edge_cut = 0;  // the partition: blocks, adjacent pairs split (global)

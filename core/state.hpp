@@ -16,6 +16,7 @@
 #include "core/servo.hpp"
 #include "core/wall_contact_list.hpp"
 #include "core/walls.hpp"
+#include "core/work_model.hpp"
 
 namespace dem::core {
 
@@ -69,6 +70,7 @@ struct State {
   // compares across ranks (parallel/mpi_halo.hpp). A measurement, not state: neither hashed nor
   // checkpointed, and nothing in the dynamics reads it.
   double work_seconds = 0.0;
+  WorkItems work_items;  // the items this rank's steps held (core/work_model.hpp), a measurement
   // Integrate the orientation of single spheres (PFC: "orientation tracking"). Off, a sphere's
   // quaternion keeps its initial value; nothing in the dynamics reads it (its one pebble sits at
   // its centre and its inertia is isotropic), only output does.

@@ -17,6 +17,7 @@
 #include "core/packing.hpp"
 #include "core/servo.hpp"
 #include "core/types.hpp"
+#include "core/work_model.hpp"
 
 namespace dem::io {
 
@@ -216,7 +217,11 @@ struct OutputConfig {
 struct DecompositionConfig {
   std::string method = "metis";  // metis | slabs (forced, equivalence tests) | bricks (baseline)
   int slab_axis = 2;             // 0 x, 1 y, 2 z
-  double rebalance_threshold = 1.2;  // max/mean owned pebbles that triggers a re-partition; 0 off
+  // What a re-partition balances: "work" (the item costs below, core/work_model.hpp) or
+  // "pebbles" (owned pebbles, the model before 2026-12-24).
+  std::string balance = "work";
+  core::WorkModel cost = core::WorkModel::measured();
+  double rebalance_threshold = 1.2;  // max/mean modelled work that triggers a re-partition; 0 off
   // max/mean work seconds per rank over a window that triggers one with shares moved half-way
   // toward the measured speeds (parallel/mpi_halo.hpp RebalancePolicy); 0 off. Off by default: it
   // suits ranks of unequal speed, not work whose cost per pebble varies in space (docs/CONFIG.md)

@@ -283,6 +283,19 @@ CaseConfig read_case_config(const std::string& path, const std::vector<std::stri
     const std::string axis = t->string("slab_axis", "z");
     t->require(axis == "x" || axis == "y" || axis == "z", "slab_axis", "must be \"x\", \"y\" or \"z\"");
     c.decomposition.slab_axis = axis[0] - 'x';
+    c.decomposition.balance = t->string("balance", "work");
+    t->require(c.decomposition.balance == "work" || c.decomposition.balance == "pebbles", "balance",
+               "must be \"work\" (bodies, pebbles, pairs and bonds at their costs) or \"pebbles\"");
+    core::WorkModel& cost = c.decomposition.cost;
+    for (auto [key, value] : {std::pair{"cost_body", &cost.body}, {"cost_pebble", &cost.pebble},
+                              {"cost_pair", &cost.pair}, {"cost_bond", &cost.bond}}) {
+      *value = t->integer(key, *value);
+      t->require(*value >= 0 && *value <= 1'000'000, key,
+                 "must be an integer cost per item and step, 0 to 1000000 (about ns)");
+    }
+    t->require(cost.body + cost.pebble + cost.pair + cost.bond > 0, "cost_body",
+               "the costs cost_body, cost_pebble, cost_pair and cost_bond must not all be 0");
+    if (c.decomposition.balance == "pebbles") cost = core::WorkModel::pebbles_only();
     c.decomposition.rebalance_threshold = t->number("rebalance_threshold", 1.2);
     t->require(c.decomposition.rebalance_threshold == 0.0 || c.decomposition.rebalance_threshold > 1.0,
                "rebalance_threshold", "must be > 1 (max/mean work per rank), or 0 to never rebalance");

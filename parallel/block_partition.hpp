@@ -74,10 +74,10 @@ class BlockPartition {
  public:
   enum class Method { single_rank, metis_contiguous, metis, slabs, bricks };
 
-  // Collective over comm. local_weights: this rank's measured work per block (>= 0, one entry per
-  // block of grid on every rank), e.g. the pebbles it owns in each block. shares: the fraction of
-  // the total weight each rank is to get (> 0, normalised here; the same on every rank), e.g. in
-  // proportion to its measured speed; empty: equal shares.
+  // Collective over comm. local_weights: this rank's work per block (>= 0, one entry per block of
+  // grid on every rank), e.g. its modelled work in each block (block_work.hpp). shares: the
+  // fraction of the total weight each rank is to get (> 0, normalised here; the same on every
+  // rank), e.g. in proportion to its measured speed; empty: equal shares.
   static BlockPartition partition(MPI_Comm comm, const BlockGrid& grid,
                                   std::span<const std::int64_t> local_weights,
                                   std::span<const double> shares = {});

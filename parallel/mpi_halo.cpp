@@ -81,24 +81,21 @@ core::HaloStats MpiHalo::stats() const {
   return s;
 }
 
-// Pebbles per block are exact integers and the work seconds are gathered, so every rank holds
+// The work per block is an exact integer and the work seconds are gathered, so every rank holds
 // the same inputs and makes the same decision (RebalancePolicy).
 bool MpiHalo::rebalance_if_needed(const core::State& s) {
-  const bool by_pebbles = policy_.pebble_threshold > 1.0, by_time = policy_.time_threshold > 1.0;
-  if ((!by_pebbles && !by_time) || first_migration_) return false;
+  const bool by_work = policy_.work_threshold > 1.0, by_time = policy_.time_threshold > 1.0;
+  if ((!by_work && !by_time) || first_migration_) return false;
   const BlockGrid& grid = partition_.grid();
-  std::vector<std::int64_t> weights(grid.count(), 0);
-  for (std::size_t b = 0; b < s.bodies.n_owned; ++b)
-    weights[grid.block_of(s.bodies.x[b])] += s.templates[s.bodies.tmpl[b]].size();
+  const std::vector<std::int64_t> weights = block_work(s, grid, policy_.work, s.bodies.n_owned);
   std::vector<std::int64_t> global(weights.size());
   check_mpi(MPI_Allreduce(weights.data(), global.data(), static_cast<int>(weights.size()),
                           MPI_INT64_T, MPI_SUM, comm_),
             "MPI_Allreduce(block weights)");
-  const std::vector<std::int64_t> rank_pebbles = partition_.rank_weights(global);
+  const std::vector<std::int64_t> rank_work = partition_.rank_weights(global);
   const double before = partition_.imbalance(global);
-  const std::vector<double> timed =
-      by_time ? shares_by_time(s, rank_pebbles) : std::vector<double>{};
-  if (timed.empty() && !(by_pebbles && before > policy_.pebble_threshold)) return false;
+  const std::vector<double> timed = by_time ? shares_by_time(s, rank_work) : std::vector<double>{};
+  if (timed.empty() && !(by_work && before > policy_.work_threshold)) return false;
   partition_ = BlockPartition::partition(comm_, grid, weights,
                                          timed.empty() ? partition_.shares() : timed);
   build_neighbourhood();
@@ -110,7 +107,7 @@ bool MpiHalo::rebalance_if_needed(const core::State& s) {
 }
 
 std::vector<double> MpiHalo::shares_by_time(const core::State& s,
-                                            std::span<const std::int64_t> rank_pebbles) {
+                                            std::span<const std::int64_t> rank_work) {
   const double mine = s.work_seconds - window_start_;
   std::vector<double> seconds(size_);
   check_mpi(MPI_Allgather(&mine, 1, MPI_DOUBLE, seconds.data(), 1, MPI_DOUBLE, comm_),
@@ -125,15 +122,15 @@ std::vector<double> MpiHalo::shares_by_time(const core::State& s,
   window_start_ = s.work_seconds;
   last_work_imbalance_ = slowest / mean;
   if (!(last_work_imbalance_ > policy_.time_threshold)) return {};
-  // Speed = owned pebbles per work second. A rank with no pebbles or no time has no measure and
+  // Speed = modelled work per work second. A rank with no work or no time has no measure and
   // gets the mean speed; speeds are kept within a factor 4 of the mean, so one odd window (a
   // rank descheduled on an oversubscribed node) cannot starve or flood a rank.
   std::vector<double> speed(size_, 0.0);
   double sum = 0.0;
   int measured = 0;
   for (int r = 0; r < size_; ++r)
-    if (rank_pebbles[r] > 0 && seconds[r] > 0.0) {
-      speed[r] = double(rank_pebbles[r]) / seconds[r];
+    if (rank_work[r] > 0 && seconds[r] > 0.0) {
+      speed[r] = double(rank_work[r]) / seconds[r];
       sum += speed[r];
       ++measured;
     }
@@ -145,8 +142,8 @@ std::vector<double> MpiHalo::shares_by_time(const core::State& s,
     total_speed += v;
   }
   // Half a step (in the logarithm) from the present shares toward the measured ones: where the
-  // cost per pebble varies in space (a dense layer, a bonded sheet), a rank given more pebbles
-  // also gets others of another cost, and the full step overshoots and flips back and forth.
+  // model misses costs that vary in space, a rank given more work also gets work of another cost,
+  // and the full step overshoots and flips back and forth.
   const std::vector<double>& now = partition_.shares();
   for (int r = 0; r < size_; ++r) speed[r] = std::sqrt(now[r] * speed[r] / total_speed);
   return speed;  // BlockPartition::partition normalises
@@ -311,10 +308,9 @@ BlockPartition initial_partition(MPI_Comm comm, const core::State& s, double rea
   if (split.kind == InitialSplit::Kind::slabs)
     return BlockPartition::slabs(size, grid, split.slab_axis);
   if (split.kind == InitialSplit::Kind::bricks) return BlockPartition::bricks(size, grid);
-  std::vector<std::int64_t> weights(grid.count(), 0);
-  if (rank == 0)  // every rank holds all bodies: count them once
-    for (std::size_t b = 0; b < s.bodies.size(); ++b)
-      weights[grid.block_of(s.bodies.x[b])] += s.templates[s.bodies.tmpl[b]].size();
+  // Every rank holds all bodies: count them once.
+  const std::vector<std::int64_t> weights =
+      block_work(s, grid, split.work, rank == 0 ? s.bodies.size() : 0);
   return BlockPartition::partition(comm, grid, weights);
 }
 

@@ -19,24 +19,27 @@
 #include "core/interfaces.hpp"
 #include "core/state.hpp"
 #include "parallel/block_partition.hpp"
+#include "parallel/block_work.hpp"
 
 namespace dem::par {
 
-// When a migration re-partitions the blocks (METIS, vertex weights = owned pebbles per block).
-// Two triggers, each decided from values every rank holds alike, so every rank decides the same:
-//   pebbles: a rank's owned pebbles over its share of them (max over ranks) > pebble_threshold;
+// When a migration re-partitions the blocks (METIS, vertex weights = the modelled work per block,
+// parallel/block_work.hpp). Two triggers, each decided from values every rank holds alike, so
+// every rank decides the same:
+//   work:    a rank's modelled work over its share of it (max over ranks) > work_threshold;
 //   time:    over a window of at least time_window_seconds of work (mean over ranks), a rank's
 //            work seconds (State::work_seconds: its own computation, no waits) over the mean >
 //            time_threshold. The shares then move half-way (geometrically) toward each rank's
-//            measured speed (owned pebbles per work second), so a slower core gets fewer
-//            pebbles; a pebble rebalance keeps the shares. Costs that vary in space (a bonded
-//            sheet) it chases rather than balances: shares cannot say which blocks cost more.
+//            measured speed (modelled work per work second), so a slower core gets less; a work
+//            rebalance keeps the shares. Costs the model misses it chases rather than balances:
+//            shares cannot say which blocks cost more.
 // A threshold <= 1 turns its trigger off. The partition never changes results (DESIGN.md
 // "Determinism"), so a decision on timings costs reproducibility nothing.
 struct RebalancePolicy {
-  double pebble_threshold = 0.0;
+  double work_threshold = 0.0;
   double time_threshold = 0.0;
   double time_window_seconds = 1.0;
+  WorkModel work = WorkModel::measured();
 };
 
 class MpiHalo final : public core::Halo {
@@ -62,7 +65,7 @@ class MpiHalo final : public core::Halo {
   bool rebalance_if_needed(const core::State& state);  // true when it re-partitioned
   // The time trigger: the new shares when it fires, else empty (collective when on).
   std::vector<double> shares_by_time(const core::State& state,
-                                     std::span<const std::int64_t> rank_pebbles);
+                                     std::span<const std::int64_t> rank_work);
   void build_neighbourhood();
   MPI_Comm graph_ = MPI_COMM_NULL;  // neighbours only
   std::vector<int> peers_;          // neighbour ranks, increasing
@@ -79,21 +82,25 @@ class MpiHalo final : public core::Halo {
   std::int64_t bytes_sent_ = 0, messages_sent_ = 0, ghosts_ = 0;
 };
 
-// How the first partition is made: METIS on the pebble counts (the default), or a fixed split
-// ignoring the work: slabs along an axis (partition-independence tests), a brick grid (the
-// baseline of bench/comm).
+// How the first partition is made: METIS on the modelled work of the bodies and their pebbles
+// (the default), or a fixed split ignoring the work: slabs along an axis (partition-independence
+// tests), a brick grid (the baseline of bench/comm).
 struct InitialSplit {
   enum class Kind { metis, slabs, bricks } kind = Kind::metis;
   int slab_axis = 2;
-  static InitialSplit metis() { return {}; }
+  WorkModel work = WorkModel::measured();
+  static InitialSplit metis(WorkModel work = WorkModel::measured()) {
+    return {Kind::metis, 2, work};
+  }
   static InitialSplit slabs(int axis) { return {Kind::slabs, axis}; }
   static InitialSplit bricks() { return {Kind::bricks, 2}; }
 };
 
 // The block grid and the first partition for a state whose bodies every rank holds (just
 // generated): the box is the bodies' bounding box grown by a margin, blocks at least `reach`
-// wide, vertex weights the pebbles per block. `later`: where bodies inserted later will be (the
-// box covers them; they weigh nothing yet, a rebalance follows them).
+// wide, vertex weights the modelled work per block (no lists yet: bodies and pebbles). `later`:
+// where bodies inserted later will be (the box covers them; they weigh nothing yet, a rebalance
+// follows them).
 BlockPartition initial_partition(MPI_Comm comm, const core::State& state, double reach,
                                  InitialSplit split = InitialSplit::metis(),
                                  const std::vector<core::Vec3>& later = {});

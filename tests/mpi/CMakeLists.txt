@@ -22,6 +22,7 @@ dem_mpi_test(test_snapshot_writer test_snapshot_writer.cpp)
 dem_mpi_test(test_block_partition test_block_partition.cpp)
 dem_mpi_test(test_exact_reduction test_exact_reduction.cpp)
 dem_mpi_test(test_halo test_halo.cpp)
+dem_mpi_test(test_block_work test_block_work.cpp)
 
 # ParaView's own XDMF reader opens the snapshots written by the 2-rank run (Debian paraview).
 find_program(PVPYTHON pvpython)

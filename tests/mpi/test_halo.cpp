@@ -824,7 +824,7 @@ TEST_CASE(
   par::MpiCollectives col(MPI_COMM_WORLD);
   const double reach = par::interaction_reach(s, col);
   par::MpiHalo halo(MPI_COMM_WORLD, par::initial_partition(MPI_COMM_WORLD, s, reach), reach,
-                    par::RebalancePolicy{0.0, 1.1, 0.5});
+                    par::RebalancePolicy{0.0, 1.1, 0.5, par::WorkModel::pebbles_only()});
   core::rebuild(s, halo, col);
   const double total = double(col.sum(static_cast<std::int64_t>(s.bodies.n_owned)));
   DYNAMIC_SECTION("on " << size << " ranks") {

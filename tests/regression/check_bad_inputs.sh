@@ -52,6 +52,9 @@ stage_mass_scale_below_1  | 2 | run @C@/good.toml --out @OUT@ --set stages.settl
 stage_mass_scale_on_wall  | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.materials.steel.mass_scale=2 | key 'stages[0].materials.steel.mass_scale' = 2 ;; not to a wall material
 stage_min_time_negative   | 2 | run @C@/good.toml --out @OUT@ --set stages.settle.min_time=-1.0 | key 'stages[0].min_time' = -1.0 ;; must be >= 0 (s)
 set_unknown_key           | 2 | run @C@/good.toml --out @OUT@ --set numerics.skinn=0.1 | --set numerics.skinn=0.1: unknown key 'numerics.skinn'
+balance_unknown           | 2 | run @C@/good.toml --out @OUT@ --set decomposition.balance="metis" | key 'decomposition.balance' = 'metis' ;; must be "work" ;; or "pebbles"
+cost_negative             | 2 | run @C@/good.toml --out @OUT@ --set decomposition.cost_bond=-3 | key 'decomposition.cost_bond' = -3 ;; must be an integer cost per item and step, 0 to 1000000
+costs_all_zero            | 2 | run @C@/good.toml --out @OUT@ --set decomposition.cost_body=0 --set decomposition.cost_pebble=0 --set decomposition.cost_pair=0 --set decomposition.cost_bond=0 | key 'decomposition.cost_body' = 0 ;; must not all be 0
 cli_unknown_option        | 2 | run @C@/good.toml --out @OUT@ --bogus              | --bogus ;; not expected
 cli_no_subcommand         | 2 | frobnicate @C@/good.toml                           | A subcommand is required
 cli_out_is_a_file         | 2 | run @C@/good.toml --out @OUT@/summary.json         | dem: input error: ;; --out ;; summary.json
