@@ -53,9 +53,11 @@ def series(c):  # series.csv without the imbalance column (max/mean work per ran
     drop = rows[0].index("imbalance")
     return [r[:drop] + r[drop + 1:] for r in rows]
 def results(s):
-    # What may differ: timings, memory, the rank count itself, halo traffic and work imbalance.
+    # What may differ: timings, memory, the rank count itself, halo traffic and work imbalance,
+    # and the items the ranks held (pairs and bonds across two ranks count on both; a restart
+    # counts from its own start).
     drop = {"wall_seconds", "timers", "peak_rss_kb", "timed_seconds", "bodies_steps_per_second",
-            "ranks", "halo", "jobs"}
+            "ranks", "halo", "jobs", "work_items"}
     # Measures: the imbalance, and the neighbour-list size (a restart builds its first lists
     # with twice the skin, core::rebuild_for_restart, until the next rebuild) may differ.
     def measures(m):
