@@ -6,9 +6,12 @@ std::vector<std::int64_t> block_work(const core::State& s, const BlockGrid& grid
                                      const WorkModel& model, std::size_t n_bodies) {
   std::vector<std::int64_t> work(grid.count(), 0);
   const core::BodyStore& bd = s.bodies;
-  for (std::size_t b = 0; b < n_bodies; ++b)
-    work[grid.block_of(bd.x[b])] +=
+  std::vector<int> body_block(n_bodies);  // of each counted body, found once
+  for (std::size_t b = 0; b < n_bodies; ++b) {
+    body_block[b] = grid.block_of(bd.x[b]);
+    work[body_block[b]] +=
         model.body + model.pebble * static_cast<std::int64_t>(s.templates[bd.tmpl[b]].size());
+  }
   const core::PebbleStore& pb = s.pebbles;
   const std::size_t n_pebbles = pb.size();
   if (pb.body.size() != n_pebbles) return work;
@@ -17,7 +20,7 @@ std::vector<std::int64_t> block_work(const core::State& s, const BlockGrid& grid
     for (const int p : {i, j})
       if (p >= 0 && static_cast<std::size_t>(p) < n_pebbles &&
           static_cast<std::size_t>(pb.body[p]) < n_bodies)
-        return grid.block_of(bd.x[pb.body[p]]);
+        return body_block[pb.body[p]];
     return -1;
   };
   const core::PairList& pairs = s.pairs;
