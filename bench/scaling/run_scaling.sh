@@ -3,6 +3,10 @@
 #   strong: the 100k bed on 1 and on 2 ranks;
 #   weak:   49,304 spheres per rank: the half bed (bed_w50k, 0.6 x 1.2 m) on 1 rank, the half and
 #           its mirror image (bed_w100k, 1.2 x 1.2 m) on 2 ranks (bench/scaling/make_weak_beds.py).
+#   pair:   two independent 1-rank runs of the half bed at the same time (PAIR=1 of run_w1.sh): what
+#           the machine gives two busy processes that never wait for each other, the ceiling of
+#           any 2-rank run (this VM's host takes ~100 ms slices from a vCPU when both are busy;
+#           bench/scaling/stall_probe.sh measures that without any DEM code).
 # Each round runs all of them (bench/w1/run_w1.sh, the same protocol and timed segments as W1),
 # rounds interleaved so a slow spell of the machine hits every code; then
 # bench/scaling/summarize_scaling.py prints per-core rates and parallel efficiencies.
@@ -23,6 +27,9 @@ rm -f "$OUT"/part_*.csv
 for r in $(seq 1 "$REPS"); do
   NP=1 SIZES="100k w50k" REPS=1 RESULTS="$OUT/part_np1_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
   NP=2 SIZES="100k w100k" REPS=1 RESULTS="$OUT/part_np2_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+  NP=1 PAIR=1 SIZES="w50k" REPS=1 RESULTS="$OUT/part_pair_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
 done
 merge_rounds "$OUT" "$REPS" "$OUT/scaling_results.csv"
-python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" | tee "$OUT/scaling_summary.md"
+merge_rounds "$OUT" "$REPS" "$OUT/scaling_pairs.csv" pair
+python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" "$OUT/scaling_pairs.csv" |
+    tee "$OUT/scaling_summary.md"

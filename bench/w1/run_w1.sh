@@ -18,6 +18,8 @@
 #   CODES="lammps liggghts dem"   dem runs only when DEM_BIN is executable and bench/w1/w1_<N>.toml exists
 #   DEM_BIN=            path to our `dem` executable
 #   NP=1                MPI ranks per launch (the W1 comparison is on 1 rank)
+#   PAIR=0              1: every launch runs twice at once, copies a and b, unbound (both rows are
+#                       recorded): what the machine gives two busy processes (bench/scaling)
 #   MPIRUN="mpirun -np $NP --allow-run-as-root --oversubscribe"   set MPIRUN= (empty) for bare launches
 #   W1_LMP_20K=6000 W1_LMP_100K=1500 W1_LIG_20K=4000 W1_LIG_100K=800 W1_DEM_20K=6000 W1_DEM_100K=1500
 #                       timed steps (the peer figures used these; ~10-90 s per segment on the 2-core VM)
@@ -39,8 +41,11 @@ SIZES=${SIZES:-"20k 100k"}
 CODES=${CODES:-"lammps liggghts dem"}
 DEM_BIN=${DEM_BIN:-}
 NP=${NP:-1}
+PAIR=${PAIR:-0}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 MPIRUN=${MPIRUN-"mpirun -np $NP --allow-run-as-root --oversubscribe"}
+# Open MPI binds a job's ranks from core 0 on: two concurrent 1-rank jobs would share it
+[ "$PAIR" = 1 ] && [ -n "$MPIRUN" ] && MPIRUN="$MPIRUN --bind-to none"
 MW="$PEERS/common/memwrap.sh"
 
 W1_LMP_20K=${W1_LMP_20K:-6000}; W1_LMP_100K=${W1_LMP_100K:-1500}
@@ -105,7 +110,7 @@ csv_row() {
 run_peer() {
   local code=$1 s=$2 r=$3 exe
   local n=$(size_n $s) nset=$(size_nset $s) nrun=$(size_nrun $code $s)
-  local tag="${code}_${s}_np${NP}_r${r}" log="$LOGDIR/${code}_${s}_np${NP}_r${r}.log"
+  local tag="${code}_${s}_np${NP}_r${r}${COPY:-}" log="$LOGDIR/${code}_${s}_np${NP}_r${r}${COPY:-}.log"
   case $code in lammps) exe=lmp;; liggghts) exe=liggghts;; esac
   rm -f "$LOGDIR/$tag.mem".rank* "$log"
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
@@ -149,7 +154,7 @@ dem_available() { [ -n "$DEM_BIN" ] && [ -x "$DEM_BIN" ] && [ -f "$(dem_toml $1)
 run_dem() {
   local s=$1 r=$2
   local n=$(size_n $s) nset=$(size_nset $s) nrun=$(size_nrun dem $s)
-  local tag="dem_${s}_np${NP}_r${r}" out="$LOGDIR/dem_${s}_np${NP}_r${r}"
+  local tag="dem_${s}_np${NP}_r${r}${COPY:-}" out="$LOGDIR/dem_${s}_np${NP}_r${r}${COPY:-}"
   local log="$out.log"
   rm -rf "$out" "$LOGDIR/$tag.mem".rank*; mkdir -p "$out"
   LOAD1=$(cut -d' ' -f1 /proc/loadavg)
@@ -182,13 +187,17 @@ EOF
 }
 # ============================================================================================
 
-echo "W1 dense bed: REPS=$REPS SIZES='$SIZES' CODES='$CODES' NP=$NP DEM_BIN='${DEM_BIN:-<none>}' -> $RESULTS"
+# launch FUNCTION ARGS: once, or (PAIR=1) as copies a and b at the same time
+launch() {
+  if [ "$PAIR" = 1 ]; then COPY=a "$@" & COPY=b "$@"; wait; else COPY= "$@"; fi
+}
+echo "W1 dense bed: REPS=$REPS SIZES='$SIZES' CODES='$CODES' NP=$NP PAIR=$PAIR DEM_BIN='${DEM_BIN:-<none>}' -> $RESULTS"
 for r in $(seq 1 $REPS); do
   for s in $SIZES; do
     for code in $CODES; do
       case $code in
-        lammps|liggghts) [ "$code/$s" = liggghts/c4k ] || run_peer $code $s $r ;;
-        dem) if dem_available $s; then run_dem $s $r
+        lammps|liggghts) [ "$code/$s" = liggghts/c4k ] || launch run_peer $code $s $r ;;
+        dem) if dem_available $s; then launch run_dem $s $r
              elif [ $r -eq 1 ]; then echo "   (dem skipped for $s: DEM_BIN not executable or bench/w1/w1_$s.toml missing)"; fi ;;
         *) echo "unknown code $code" >&2; exit 2 ;;
       esac
