@@ -21,10 +21,10 @@ using core::InputError;
 using core::str;
 
 constexpr idx_t kMetisSeed = 20240601;  // fixed: the same graph gives the same parts every run
-// Allowed imbalance 1.01 of the vertex weights. 1.05 let METIS stop at 3.5 % more bodies on one of
-// two ranks of the weak-scaling bed (bench/RESULTS.md, 2026-12-24): every other rank waits that
-// long each step. 1.001 cuts more block faces (more ghosts) for no better balance.
-constexpr idx_t kMetisUfactor = 10;
+// Allowed imbalance 1.02 of the vertex weights. 1.05 let METIS stop at 3.5 % more bodies on one of
+// two ranks of the weak-scaling bed (bench/RESULTS.md, 2026-12-24): the other rank waits that long
+// each step. Tighter (1.01) bends the cut through the dense bed: up to twice the ghosts.
+constexpr idx_t kMetisUfactor = 20;
 constexpr std::int64_t kWorkWeight = 32;  // vertex weight per unit of work (an empty block: 1)
 // METIS sums vertex weights in idx_t; larger totals are scaled down to this (still exact ints).
 constexpr std::int64_t kMaxTotalVertexWeight = std::int64_t{1} << 28;

@@ -139,7 +139,7 @@ TEST_CASE("a uniform 8x8x8 grid gets balanced, contiguous parts, the same on eve
     const BlockPartition first = BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
     check_valid_partition(first, grid);
     INFO("method " << int(first.method()));
-    CHECK(first.imbalance(work) < 1.012);  // METIS asked for 1.01 (block_partition.cpp)
+    CHECK(first.imbalance(work) < 1.022);  // METIS asked for 1.02 (block_partition.cpp)
     if (world_size() > 1) CHECK(first.method() == BlockPartition::Method::metis_contiguous);
 
     // Called again, or with the same global work held differently by the ranks: the same owners.
@@ -160,7 +160,7 @@ TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by
       if (grid.cell(b)[2] < grid.dims[2] / 4) work[b] = 200 + (b * 37) % 101;  // settled pebbles
     const BlockPartition metis = BlockPartition::partition(MPI_COMM_WORLD, grid, local_share(work));
     check_valid_partition(metis, grid);
-    CHECK(metis.imbalance(work) < 1.012);  // uneven blocks too (1.05 failed this on 2-5 ranks)
+    CHECK(metis.imbalance(work) < 1.022);  // uneven blocks too (1.05 failed this on 2-5 ranks)
 
     const BlockPartition slabs = BlockPartition::slabs(world_size(), grid, 2);
     check_valid_partition(slabs, grid);
