@@ -23,7 +23,8 @@ def ok_rows(path):
 
 
 def capacities(path, rate):
-    """{code: {round: capacity}} from the pairs table: both copies' rates against the lone run's."""
+    """From the pairs table, per code and round: the capacity (both copies' rates against the lone
+    run's) and the slower copy's rate against it: ({code: {round: capacity}}, {code: {round: slower}})."""
     pair = defaultdict(list)  # (code, round) -> rates of the copies
     for r in ok_rows(path):
         pair[(r["code"], int(r["rep"]))].append(float(r["particle_steps_per_s"]))
