@@ -23,7 +23,8 @@ using core::str;
 constexpr idx_t kMetisSeed = 20240601;  // fixed: the same graph gives the same parts every run
 // Allowed imbalance 1.02 of the vertex weights. 1.05 let METIS stop at 3.5 % more bodies on one of
 // two ranks of the weak-scaling bed (bench/RESULTS.md, 2026-12-24): the other rank waits that long
-// each step. Tighter (1.01) bends the cut through the dense bed: up to twice the ghosts.
+// each step. The price: cuts that bend through a dense bed, more ghosts on the busiest rank (up to
+// 2.4x on the footing-like box, bench/comm/RESULTS_comm.md); 1.01 costs more for little better.
 constexpr idx_t kMetisUfactor = 20;
 constexpr std::int64_t kWorkWeight = 32;  // vertex weight per unit of work (an empty block: 1)
 // METIS sums vertex weights in idx_t; larger totals are scaled down to this (still exact ints).
