@@ -29,6 +29,7 @@ constexpr idx_t kMetisUfactor = 20;
 constexpr std::int64_t kWorkWeight = 32;  // vertex weight per unit of work (an empty block: 1)
 // METIS sums vertex weights in idx_t; larger totals are scaled down to this (still exact ints).
 constexpr std::int64_t kMaxTotalVertexWeight = std::int64_t{1} << 28;
+constexpr std::int64_t kMaxTotalEdgeWeight = std::int64_t{1} << 28;  // the same for edge weights
 // Per-rank weights above this are refused, so the sum over ranks cannot overflow int64.
 constexpr std::int64_t kMaxLocalWeight = std::int64_t{1} << 40;
 
@@ -75,10 +76,21 @@ const char* metis_meaning(int rc) {
   }
 }
 
-// The block graph in METIS's CSR form: 26-neighbourhood, edge weights 1 (left implicit).
+// The block graph in METIS's CSR form: 26-neighbourhood, vertex and edge weights.
 struct BlockGraph {
-  std::vector<idx_t> xadj, adjncy, vwgt;
+  std::vector<idx_t> xadj, adjncy, vwgt, adjwgt;
 };
+
+// An edge's weight in eighths of (work of its two blocks): what cutting it costs in ghosts. The
+// bodies of one block within reach r of the other, for blocks of edge h and r = h / 2 (between the
+// few-rank grids, r ~ h / 7, and the many-rank ones, r -> h): a face slab h^2 r, an edge's quarter
+// cylinder pi r^2 h / 4 (0.39 of the slab), a corner's ball octant pi r^3 / 6 (0.13): 8 : 3 : 1.
+constexpr std::int64_t kNeighbourEighths[4] = {0, 8, 3, 1};  // by the number of axes that differ
+
+// Exactly w * budget / total where a total above the budget must be scaled (128-bit integers).
+idx_t scaled_weight(__int128 w, __int128 total, __int128 budget) {
+  return idx_t(total > budget ? w * budget / total : w);
+}
 
 BlockGraph block_graph(const BlockGrid& grid, std::span<const std::int64_t> weights) {
   const int n = grid.count();
@@ -92,17 +104,34 @@ BlockGraph block_graph(const BlockGrid& grid, std::span<const std::int64_t> weig
   }
   // Vertex weight = kWorkWeight x work + 1: an empty block still counts (parts stay whole) but
   // weighs little, so thousands of empty blocks above a bed do not loosen the balance of the
-  // work. Scaled (exactly, in 128-bit integers) when the total is too big.
+  // work. Scaled (exactly) when the total is too big.
   __int128 total_work = 0;
   for (const std::int64_t w : weights) total_work += __int128(w) * kWorkWeight;
-  const bool scale = total_work + n > kMaxTotalVertexWeight;
-  const __int128 budget = kMaxTotalVertexWeight - n;
+  const __int128 vertex_budget = kMaxTotalVertexWeight - n;
   graph.vwgt.resize(n);
+  for (int b = 0; b < n; ++b)
+    graph.vwgt[b] = scaled_weight(__int128(weights[b]) * kWorkWeight, total_work, vertex_budget) +
+                    1;
+  // Edge weight = 1 + the work next to the cut (kNeighbourEighths): METIS then minimizes the
+  // ghosts a cut makes, not the faces it crosses. With weight 1 a cut through empty blocks above
+  // a bed counted as much as one through the bed, and a tight balance bent the cut through the
+  // bed (bench/comm/RESULTS_comm.md, 2026-12-24).
+  std::vector<__int128> edge(graph.adjncy.size());
+  __int128 total_edge = 0;
   for (int b = 0; b < n; ++b) {
-    const __int128 work = __int128(weights[b]) * kWorkWeight;
-    const __int128 w = scale ? work * budget / total_work : work;
-    graph.vwgt[b] = idx_t(w + 1);
+    const auto cb = grid.cell(b);
+    for (idx_t e = graph.xadj[b]; e < graph.xadj[b + 1]; ++e) {
+      const int other = int(graph.adjncy[e]);
+      const auto co = grid.cell(other);
+      const int axes = (cb[0] != co[0]) + (cb[1] != co[1]) + (cb[2] != co[2]);
+      edge[e] = (__int128(weights[b]) + weights[other]) * kNeighbourEighths[axes];
+      total_edge += edge[e];
+    }
   }
+  graph.adjwgt.resize(edge.size());
+  const __int128 edge_budget = kMaxTotalEdgeWeight - __int128(edge.size());
+  for (std::size_t e = 0; e < edge.size(); ++e)
+    graph.adjwgt[e] = scaled_weight(edge[e], total_edge, edge_budget) + 1;
   return graph;
 }
 
@@ -128,7 +157,7 @@ MetisResult run_metis(BlockGraph& graph, int nparts, bool contiguous,
   std::vector<real_t> tpwgts(shares.begin(), shares.end());
   MetisResult result;
   result.rc = METIS_PartGraphKway(&nvtxs, &ncon, graph.xadj.data(), graph.adjncy.data(),
-                                  graph.vwgt.data(), nullptr, nullptr, &parts,
+                                  graph.vwgt.data(), nullptr, graph.adjwgt.data(), &parts,
                                   tpwgts.empty() ? nullptr : tpwgts.data(), nullptr, options,
                                   &objval, part.data());
   if (result.rc != METIS_OK) return result;

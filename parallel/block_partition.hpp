@@ -9,16 +9,17 @@
 //
 // BlockPartition: the owner (rank) of every block. partition() is collective: the per-block work
 // of every rank is summed exactly (integer MPI_Allreduce), rank 0 partitions the block graph
-// (26-neighbourhood, vertex weight = 32 x work + 1 so empty blocks count but weigh little, edge
-// weight 1) with METIS_PartGraphKway (target part weights = the shares, equal unless given;
-// fixed seed, contiguous parts where METIS manages, else plain k-way; a part METIS leaves empty
-// takes one peripheral block of the largest part) and broadcasts the owners,
-// so every rank holds the same vector; the same inputs give the same partition on every run.
-// method() is metis_contiguous only when every part was checked to be connected. slabs() is a
-// forced split by block index along one axis (for tests of partition independence). Errors are
-// thrown on every rank together: InputError when there are more ranks than blocks (names both
-// numbers), RuntimeFault when METIS fails (names its code). Lifetime: a partition is a value; a
-// rebalance builds a new one. Units: SI (metres).
+// (26-neighbourhood; vertex weight = 32 x work + 1, so empty blocks count but weigh little; edge
+// weight = 1 + the work of its two blocks, more for a shared face than for an edge or a corner, so
+// that the cut avoids bodies, which become ghosts) with METIS_PartGraphKway (target part weights =
+// the shares, equal unless given; fixed seed; contiguous parts where METIS manages, else plain
+// k-way; a part METIS leaves empty takes one peripheral block of the largest part) and broadcasts
+// the owners, so every rank holds the same vector; the same inputs give the same partition on
+// every run. method() is metis_contiguous only when every part was checked to be connected.
+// slabs() is a forced split by block index along one axis (for tests of partition independence).
+// Errors are thrown on every rank together: InputError when there are more ranks than blocks
+// (names both numbers), RuntimeFault when METIS fails (names its code). Lifetime: a partition is a
+// value; a rebalance builds a new one. Units: SI (metres).
 #pragma once
 #include <mpi.h>
 

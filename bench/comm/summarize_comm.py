@@ -226,10 +226,9 @@ def project(rows, a):
                f"*Model* upper bound: an interior cube of owned bodies with all six faces shared and a ghost "
                f"shell one reach ({a.reach * 1e3:.2f} mm) thick at solid fraction {a.solid_fraction}.")
     out.append(f"- neighbours per rank: {ref['neigh_max']:.0f} (max at N = {ref_np}, METIS); 26 for the interior cube.")
-    out.append(f"- messages per ghost update per rank: 2 x neighbours (dem sends the counts "
-               f"(MPI_Neighbor_alltoall) and then the data (MPI_Neighbor_alltoallv) at every exchange; "
-               f"the sweep counts only the non-empty data messages). Bytes per update: "
-               f"{GHOST_STATE_BYTES} B x ghosts of the slowest rank.")
+    out.append(f"- messages per ghost update per rank: neighbours (the data, MPI_Neighbor_alltoallv; the "
+               f"counts are known from the last rebuild's exchange and not sent, parallel/mpi_halo.cpp). "
+               f"Bytes per update: {GHOST_STATE_BYTES} B x ghosts of the slowest rank.")
     out.append(f"- *model* collectives per step: {a.coll_per_step:g} MPI_Allreduce of one value (the exact global "
                f"max of the displacement, the fault flag) + {a.measure_allreduces:g} reductions of the measures "
                f"(exact sums + scalars) every {a.measure_interval:g} steps (a stop_ratio check) = "
@@ -247,12 +246,11 @@ def project(rows, a):
                "), *assumed* the same at 256 ranks. E_g also counts the duplicated pair work on ghosts "
                f"(*model*: T_comp x (1 + {a.ghost_work:g} x ghosts/owned); the pairs across a rank boundary are "
                "computed on both sides). Latencies are added as if serial (conservative: the neighbour "
-               "messages of one exchange overlap in practice). E_opt: E with two changes to dem (*model*): "
-               "update_ghosts skips the count exchange (the counts are fixed between rebuilds: neighbours "
-               "messages instead of 2 x neighbours) and the two per-step MPI_Allreduce are fused into one.\n")
+               "messages of one exchange overlap in practice). E_opt: E with the two per-step MPI_Allreduce "
+               "fused into one (*model*, not in dem).\n")
 
     def comm_time(p, owned, ghosts_max, neigh, lat, bw, opt=False):
-        t_halo = (1 if opt else 2) * neigh * lat + GHOST_STATE_BYTES * ghosts_max / bw
+        t_halo = neigh * lat + GHOST_STATE_BYTES * ghosts_max / bw
         t_coll = (coll_opt if opt else coll_per_step) * log2ceil(p) * lat
         blocks = 100 * p
         t_reb = (reb_ratio * GHOST_STATE_BYTES * ghosts_max / bw + 8 * neigh * lat

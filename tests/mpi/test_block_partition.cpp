@@ -92,6 +92,23 @@ void check_valid_partition(const BlockPartition& partition, const BlockGrid& gri
     CHECK(partition.method() == BlockPartition::Method::single_rank);
 }
 
+// What a cut makes ghosts of, in work: the work of both blocks of every cut face.
+std::int64_t work_at_cut_faces(const BlockPartition& partition,
+                               const std::vector<std::int64_t>& work) {
+  const BlockGrid& grid = partition.grid();
+  std::int64_t sum = 0;
+  for (int b = 0; b < grid.count(); ++b) {
+    const auto cb = grid.cell(b);
+    grid.for_each_neighbour(b, [&](int other) {
+      const auto co = grid.cell(other);
+      const int axes = (cb[0] != co[0]) + (cb[1] != co[1]) + (cb[2] != co[2]);
+      if (other > b && axes == 1 && partition.owner()[b] != partition.owner()[other])
+        sum += work[b] + work[other];
+    });
+  }
+  return sum;
+}
+
 }  // namespace
 
 TEST_CASE("block grids have about 100 blocks per rank and edges of at least the minimum",
@@ -151,7 +168,8 @@ TEST_CASE("a uniform 8x8x8 grid gets balanced, contiguous parts, the same on eve
   }
 }
 
-TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by z slabs",
+TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by z slabs, and "
+          "its cut through the work stays short",
           "[mpi][partition]") {
   DYNAMIC_SECTION("on " << world_size() << " ranks") {
     const BlockGrid grid = unit_grid(8, 8, 16);
@@ -167,6 +185,15 @@ TEST_CASE("work in the bottom quarter of a tall box is balanced by METIS, not by
     CHECK(slabs.method() == BlockPartition::Method::slabs);
     CHECK(part_is_connected(slabs, world_rank()));
     if (world_size() > 1) CHECK(slabs.imbalance(work) > 1.9);  // the lowest slab holds it all
+
+    // The cut stays short in the bed (edge weights from the work, block_partition.cpp): at most
+    // 30 % more work at cut faces than straight planes across x, which balance only where the
+    // rank count divides the 8 columns. With edge weight 1 the cut bent through the bed to
+    // balance it: 2.6 and 1.7 times the planes' on 2 and 3 ranks.
+    const BlockPartition planes = BlockPartition::slabs(world_size(), grid, 0);
+    INFO("work at cut faces: METIS " << work_at_cut_faces(metis, work) << ", planes across x "
+                                    << work_at_cut_faces(planes, work));
+    CHECK(work_at_cut_faces(metis, work) <= 1.3 * work_at_cut_faces(planes, work));
   }
 }
 
