@@ -115,8 +115,11 @@ def config(kind, clumps, half_rate=False):
 #  2. consolidate:  local damping on, the platens hold the normal stresses (frictionless).
 #  3. settle_spheres: friction on, cycled to equilibrium (unbalanced-force ratio 1e-5, paper).""" +
             ("""
-#  4. replace:      every sphere becomes a crushed-limestone clump of its volume, random
-#                   orientation; frictionless cycling pushes the overlaps apart.
+#  4. replace:      every sphere becomes a crushed-limestone clump of its (mass) volume, random
+#                   orientation. Its pebbles fill 0.82 of that volume, so the bed loses almost
+#                   all its contacts and falls some 10 % of its height: frictionless for 0.2 s,
+#                   so that it lands dense and isotropic (with friction it lands loose, with
+#                   vertical contact normals, and does not peak: REPORT.md).
 #  5. settle:       friction on, cycled to equilibrium.""" if clumps else "") + f"""
 #  {'6' if clumps else '4'}. shear:        the lower halves slide along +x, the velocity ramped smoothly from 0 to
 #                   {velocity*1e3:g} mm/s over {ramp} s, to {shear_mm:g} mm; the platens keep sigma_n on L (B - d).
@@ -167,7 +170,7 @@ seed = {k}
                           STRESSES_KPA, boxes, area, L, [], 1.0, stop_ratio="1e-4" if mini else "1e-5")]
     if clumps:
         stages.append(servo_stage("replace", "        # spheres -> clumps, frictionless",
-                                  STRESSES_KPA, boxes, area, L, [], 0.05, replace=True, friction=0.0))
+                                  STRESSES_KPA, boxes, area, L, [], 0.2, replace=True, friction=0.0))
         stages.append(servo_stage("settle", "         # friction on: equilibrium",
                                   STRESSES_KPA, boxes, area, L, [], 1.0, stop_ratio="1e-4" if mini else "1e-5"))
     # The ramp loses half its duration; 0.2 mm more so that the last fabric moment is reached.

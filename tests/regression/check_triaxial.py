@@ -10,7 +10,7 @@ import csv
 import json
 import sys
 
-REFERENCE_E_MPA = 82.5       # mini.toml, recorded 2026-12-14 (REPORT.md)
+REFERENCE_E_MPA = 108.2      # mini.toml, recorded 2026-12-25 (0.2 s frictionless replacement; REPORT.md)
 E_BAND = 0.10                # a change of the physics by more than 10% is a regression
 
 from checks import check, finish  # noqa: E402 (tests/regression/checks.py)
