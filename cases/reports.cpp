@@ -4,6 +4,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "cases/curve_window.hpp"
 #include "cases/footing_report.hpp"
 #include "cases/report_helpers.hpp"
 #include "cases/report_rows.hpp"
@@ -171,7 +172,8 @@ json triaxial_report(const io::ReportConfig& r, const ReportRowLayout& L, const 
 // Direct shear (paper section 2.2, eqs 5-6, Figs 6-7): per box, the slide d of the lower half
 // from the start of the shear stage, the sliding area A = L (B - d), sigma_n = Fn_platen / A and
 // tau = F_S / A with F_S = (Fx_upper - Fx_lower) / 2, the mean of the two halves' reactions along
-// the slide. Peak: the largest tau; residual: the mean tau from residual_from of slide on.
+// the slide. Peak: the largest tau; smoothed peak: the largest mean tau over a peak_window of
+// slide (cases/curve_window.hpp); residual: the mean tau from residual_from of slide on.
 // Mohr-Coulomb: phi = atan of the least-squares slope through the origin of tau against sigma_n
 // (cohesionless), and a fit tau = c + sigma tan(phi) with a cohesion intercept; sigma_n is the
 // measured one (eq 5) at the peak, and its mean over the residual window, so a lag of the servo
@@ -185,7 +187,7 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
   json j;
   j["shear_stage"] = r.shear_stage;
   if (first == rows.size()) return j;
-  std::vector<double> sigma_target, sigma_peak, sigma_res, peaks, residuals;
+  std::vector<double> sigma_target, sigma_peak, sigma_res, peaks, residuals, peaks_smoothed, sigma_peak_smoothed;
   json boxes = json::array();
   for (const io::ReportConfig::ShearBox& box : r.boxes) {
     const int lo = wall_index(s, box.lower), up = wall_index(s, box.upper), pl = wall_index(s, box.platen);
@@ -214,16 +216,22 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
       sig_mean += sigma[i] / static_cast<double>(tau.size());
       if (slide[i] >= r.residual_from * 1e3) res += tau[i], sig_res += sigma[i], ++n_res;
     }
+    const WindowPeak smooth = windowed_peak(slide, tau, r.peak_window * 1e3);
     const double target = shear.wall_servos.at(box.platen).target_stress * 1e-3;
     sigma_target.push_back(target);
     peaks.push_back(tau[ipeak]);
     sigma_peak.push_back(sigma[ipeak]);
+    peaks_smoothed.push_back(smooth.mean);
+    sigma_peak_smoothed.push_back(window_mean(sigma, smooth));
     residuals.push_back(n_res > 0 ? res / n_res : std::nan(""));
     sigma_res.push_back(n_res > 0 ? sig_res / n_res : std::nan(""));
     boxes.push_back({{"lower", box.lower}, {"normal_stress_kPa", target},
                      {"mean_measured_normal_stress_kPa", sig_mean},
                      {"peak_shear_stress_kPa", tau[ipeak]}, {"slide_at_peak_mm", slide[ipeak]},
                      {"normal_stress_at_peak_kPa", sigma[ipeak]},
+                     {"peak_smoothed_shear_stress_kPa", number_or_null(smooth.mean)},
+                     {"slide_at_peak_smoothed_mm", number_or_null(window_mean(slide, smooth))},
+                     {"normal_stress_at_peak_smoothed_kPa", number_or_null(sigma_peak_smoothed.back())},
                      {"residual_normal_stress_kPa", number_or_null(sigma_res.back())},
                      {"residual_shear_stress_kPa", number_or_null(residuals.back())},
                      {"residual_points", n_res}, {"max_slide_mm", slide.back()},
@@ -255,6 +263,14 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
   j["residual_normal_stress_kPa"] = json::array();
   for (double v : sigma_res) j["residual_normal_stress_kPa"].push_back(number_or_null(v));
   fit(sigma_peak, peaks, j, "peak");
+  j["peak_window_mm"] = r.peak_window * 1e3;
+  j["peak_smoothed_shear_stress_kPa"] = json::array();
+  j["normal_stress_at_peak_smoothed_kPa"] = json::array();
+  for (std::size_t k = 0; k < peaks_smoothed.size(); ++k) {
+    j["peak_smoothed_shear_stress_kPa"].push_back(number_or_null(peaks_smoothed[k]));
+    j["normal_stress_at_peak_smoothed_kPa"].push_back(number_or_null(sigma_peak_smoothed[k]));
+  }
+  fit(sigma_peak_smoothed, peaks_smoothed, j, "peak_smoothed");
   fit(sigma_res, residuals, j, "residual");
   j["shear_velocity_m_per_s"] = shear.wall_velocities.at(r.boxes.front().lower).norm();
   j["fabric"] = fabric_events;

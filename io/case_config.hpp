@@ -140,14 +140,15 @@ struct ReportConfig {
   int load_stage = -1, unload_stage = -1, reload_stage = -1;
   // direct_shear: split boxes (the sliding lower half, the fixed upper half, the servo platen)
   // sheared in one stage; L across the slide, B along it (area L (B - d), paper eqs 5-6); the
-  // residual is the mean from residual_from (m) of slide on; contact fabric (MODELS.md f) in a
-  // region at given slides of the lower half fabric_wall.
+  // residual is the mean from residual_from (m) of slide on; the smoothed peak the largest mean
+  // over peak_window (m) of slide; contact fabric (MODELS.md f) in a region at given slides of the
+  // lower half fabric_wall.
   struct ShearBox {
     std::string lower, upper, platen;
   };
   std::vector<ShearBox> boxes;
   int shear_stage = -1;
-  double length = 0.0, width_along = 0.0, residual_from = 0.0;
+  double length = 0.0, width_along = 0.0, residual_from = 0.0, peak_window = 1e-3;
   std::string fabric_wall;
   std::optional<core::BoxRegion> fabric_region;
   std::vector<double> fabric_at;  // m, increasing

@@ -24,6 +24,8 @@ void read_direct_shear_report(const TomlTable& t, CaseConfig& c) {
   t.require(r.width_along > 0.0, "width", "must be > 0 (m): the box size B along the slide");
   r.residual_from = 1e-3 * t.number("residual_from_mm");
   t.require(r.residual_from >= 0.0, "residual_from_mm", "must be >= 0 (mm of slide)");
+  r.peak_window = 1e-3 * t.number("peak_window_mm", 1.0);
+  t.require(r.peak_window >= 0.0, "peak_window_mm", "must be >= 0 (mm of slide)");
   for (const TomlTable& b : t.array_of_tables("boxes")) {
     ReportConfig::ShearBox box;
     auto wall = [&](const char* key) {

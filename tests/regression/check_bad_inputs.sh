@@ -87,6 +87,7 @@ inside_wall_plane         | 2 | check @C@/../../../cases/triaxial/mini.toml --se
 shear_no_such_stage       | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.shear_stage="slide" | key 'report.shear_stage' = 'slide' ;; names no [[stages]] entry
 shear_fabric_not_sorted   | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.fabric_at_mm=[5.0,0.0] | key 'report.fabric_at_mm' ;; increasing list of slides
 shear_push_zero           | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.platen_25.servo.push_direction=[0.0,0.0,0.0] | key 'stages[3].walls.platen_25.servo.push_direction' ;; must be a non-zero vector
+shear_window_negative     | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set report.peak_window_mm=-1 | key 'report.peak_window_mm' = -1 ;; must be >= 0 (mm of slide)
 shear_ramp_negative       | 2 | check @C@/../../../cases/direct_shear/mini_spheres.toml --set stages.shear.walls.lower_25.ramp_time=-1.0 | key 'stages[3].walls.lower_25.ramp_time' = -1.0 ;; must be > 0 (s)
 insert_unknown_stage      | 2 | check @C@/../../../cases/footing/mini.toml --set bodies.layer_1.insert_at_stage="pour" | bodies[0] ;; key 'insert_at_stage' = "pour" ;; names no [[stages]] entry
 insert_nothing_at_start   | 2 | check @C@/../../../cases/footing/mini.toml --set bodies.layer_1.insert_at_stage="relax_1" | mini.toml ;; no body is in the run as the first stage begins

@@ -34,6 +34,16 @@ for box in r["boxes"]:
           f"{sn:g} kPa box mobilised within 5 mm ({early / box['peak_shear_stress_kPa']:.2f} of its peak)")
     check(box["residual_shear_stress_kPa"] < box["peak_shear_stress_kPa"], f"{sn:g} kPa box softens after the peak")
     check(box["curve_shear_stress_kPa"][0] < 0.2 * box["peak_shear_stress_kPa"], "no shear stress before the slide")
+    # The smoothed peak: the largest mean tau over a whole 1 mm window of slide, recomputed here.
+    d, tau = box["curve_slide_mm"], box["curve_shear_stress_kPa"]
+    w = r["peak_window_mm"]
+    means = [sum(t for x, t in zip(d, tau) if end - w <= x <= end) / sum(1 for x in d if end - w <= x <= end)
+             for end in d if end - w >= d[0]]
+    check(math.isclose(box["peak_smoothed_shear_stress_kPa"], max(means), rel_tol=1e-9),
+          f"{sn:g} kPa box: smoothed peak {box['peak_smoothed_shear_stress_kPa']:.2f} kPa is the largest "
+          f"{w:g} mm window mean ({max(means):.2f})")
+    check(0.8 * box["peak_shear_stress_kPa"] < box["peak_smoothed_shear_stress_kPa"] <= box["peak_shear_stress_kPa"],
+          f"{sn:g} kPa box: smoothed peak within 20 % below the single-sample peak")
 peaks = r["peak_shear_stress_kPa"]
 check(peaks[0] < peaks[1] < peaks[2], f"peaks grow with sigma_n: {', '.join(f'{p:.1f}' for p in peaks)} kPa")
 check(abs(r["phi_peak_deg"] - REFERENCE_PHI_PEAK) < PHI_BAND,
