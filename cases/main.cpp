@@ -35,6 +35,8 @@ int run_main(int argc, char** argv, int rank) {
   run->add_option("--stop-at-step", options.stop_at_step,
                   "checkpoint and exit 0 after this global step")
       ->check(CLI::NonNegativeNumber);
+  run->add_flag("--step-trace", options.step_trace,
+                "write each step's stage seconds to OUT/step_trace_rank<R>.csv (diagnostic)");
   CLI::App* check = app.add_subcommand("check", "validate a case and print its parameters");
   check->add_option("case", options.config_path, "case file (TOML)")->required();
   check->add_option("--set", options.overrides, "override a config value: key=value (repeatable)");

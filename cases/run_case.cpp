@@ -16,6 +16,7 @@
 #include "cases/reports.hpp"
 #include "cases/stage_loop.hpp"
 #include "cases/snapshots.hpp"
+#include "cases/step_trace.hpp"
 #include "cases/summary.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
@@ -310,6 +311,7 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
   CheckpointControl checkpoints(p.config.output, {o.walltime, o.stop_at_step}, out / "checkpoints",
                                 start);
   core::StageTimers timers;
+  timers.trace = o.step_trace;
   const std::int64_t bodies = col.sum(static_cast<std::int64_t>(p.state.bodies.n_owned));
   RunContext run{comm, p.config, p.state, halo, col, timers, series, snapshots.get(), verbose,
                  p.built.selections, {}, {}, &checkpoints, {}, 0.0, 1, &p.built.pending,
@@ -401,6 +403,11 @@ void run_case(const RunOptions& o, MPI_Comm comm) {
     }
   }
   write_snapshot(run);
+  if (o.step_trace) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    write_step_trace(out, timers, rank);
+  }
   const double wall_seconds =
       run.wall_seconds_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -20,6 +20,7 @@ struct RunOptions {
   bool allow_config_change = false;    // --allow-config-change
   double walltime = 0.0;               // --walltime seconds; 0: none
   std::int64_t stop_at_step = -1;      // --stop-at-step
+  bool step_trace = false;             // --step-trace (cases/step_trace.hpp)
 };
 
 // Both are collective and throw core::InputError for bad input (exit code 2 in main).

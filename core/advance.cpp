@@ -14,7 +14,7 @@ namespace dem::core {
 std::string_view stage_name(Stage s) {
   static constexpr std::array<std::string_view, static_cast<int>(Stage::kCount)> names{
       "rebuild", "ghost_update", "pebbles", "pair_forces", "bond_forces", "wall_forces", "gather",
-      "wall_reduce", "fault_check", "integrate"};
+      "wall_reduce", "fault_check", "integrate", "rebuild_check"};
   return names[static_cast<int>(s)];
 }
 
@@ -272,10 +272,13 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
     ScopedStage t(timers, Stage::kPebbles, &s.work_seconds);
     update_pebble_positions(s.pebbles, s.bodies, s.templates, 0, s.bodies.n_owned);
   }
-  double wall_moved = 0.0;
-  for (const Wall& w : s.walls)
-    if (w.active) wall_moved = std::max(wall_moved, w.moved_since_rebuild());
-  const double moved = collectives.max(max_pebble_displacement(s));
+  double wall_moved = 0.0, moved = 0.0;
+  {
+    ScopedStage t(timers, Stage::kRebuildCheck);
+    for (const Wall& w : s.walls)
+      if (w.active) wall_moved = std::max(wall_moved, w.moved_since_rebuild());
+    moved = collectives.max(max_pebble_displacement(s));
+  }
   if (s.force_rebuild || moved > 0.5 * s.skin || wall_moved > 0.5 * s.skin) {
     ScopedStage t(timers, Stage::kRebuild);
     rebuild(s, halo, collectives);
@@ -319,6 +322,7 @@ void advance(State& s, Halo& halo, Collectives& collectives, StageTimers& timers
   }
   s.time += s.dt;
   s.dt_prev = s.dt;
+  timers.end_step(s.step);
   ++s.step;
   WorkItems& items = s.work_items;
   items.body_steps += static_cast<std::int64_t>(s.bodies.n_owned);

@@ -18,14 +18,31 @@ namespace dem::core {
 
 enum class Stage : int {
   kRebuild, kGhostUpdate, kPebbles, kPairForces, kBondForces, kWallForces, kGather, kWallReduce, kFaultCheck,
-  kIntegrate, kCount
+  kIntegrate, kRebuildCheck, kCount
 };
 std::string_view stage_name(Stage s);
 
-// Accumulated wall-clock seconds per stage of advance().
+// Accumulated wall-clock seconds per stage of advance(). With `trace` on, also each step's
+// seconds per stage and its step number (`dem run --step-trace`: where a rank loses time).
 struct StageTimers {
+  using PerStage = std::array<float, static_cast<int>(Stage::kCount)>;
   std::array<double, static_cast<int>(Stage::kCount)> seconds{};
-  void add(Stage s, double dt) { seconds[static_cast<int>(s)] += dt; }
+  bool trace = false;
+  std::vector<std::int64_t> trace_step;
+  std::vector<PerStage> trace_seconds;
+  void add(Stage s, double dt) {
+    seconds[static_cast<int>(s)] += dt;
+    if (trace) this_step_[static_cast<int>(s)] += static_cast<float>(dt);
+  }
+  void end_step(std::int64_t step) {
+    if (!trace) return;
+    trace_step.push_back(step);
+    trace_seconds.push_back(this_step_);
+    this_step_ = {};
+  }
+
+ private:
+  PerStage this_step_{};
 };
 
 void rebuild(State& state, Halo& halo, Collectives& collectives);

@@ -12,8 +12,10 @@
 # bench/scaling/summarize_scaling.py prints per-core rates and parallel efficiencies.
 #
 #   DEM_BIN=build/dem REPS=2 bash bench/scaling/run_scaling.sh
-# Environment: REPS (2), DEM_BIN (required for dem), WORK (bench/work), and the W1_* step counts of
-# run_w1.sh (defaults here: 1000 timed steps for dem and LAMMPS, 600 for LIGGGHTS).
+# Environment: REPS (2), DEM_BIN (required for dem), WORK (bench/work), SCALING (both; weak or
+# strong runs only that half, e.g. to repeat the weak rounds in a quiet spell), CODES (run_w1.sh's),
+# and the W1_* step counts of run_w1.sh (defaults here: 1000 timed steps for dem and LAMMPS, 600 for
+# LIGGGHTS).
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 source "$ROOT/bench/common/merge_rounds.sh"
@@ -23,11 +25,17 @@ mkdir -p "$OUT"
 REPS=${REPS:-2}
 export W1_LMP_100K=${W1_LMP_100K:-1000} W1_LIG_100K=${W1_LIG_100K:-600} W1_DEM_100K=${W1_DEM_100K:-1000}
 export DEM_BIN=${DEM_BIN:-} WORK
+case ${SCALING:=both} in
+  both) one="100k w50k" two="100k w100k" ;;
+  weak) one="w50k" two="w100k" ;;
+  strong) one="100k" two="100k" ;;
+  *) echo "run_scaling.sh: SCALING=$SCALING: expected both, weak or strong" >&2; exit 2 ;;
+esac
 rm -f "$OUT"/part_*.csv
 for r in $(seq 1 "$REPS"); do
-  NP=1 SIZES="100k w50k" REPS=1 RESULTS="$OUT/part_np1_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
-  NP=2 SIZES="100k w100k" REPS=1 RESULTS="$OUT/part_np2_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
-  NP=1 PAIR=1 SIZES="w50k" REPS=1 RESULTS="$OUT/part_pair_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+  NP=1 SIZES="$one" REPS=1 RESULTS="$OUT/part_np1_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+  NP=2 SIZES="$two" REPS=1 RESULTS="$OUT/part_np2_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
+  [ "$SCALING" = strong ] || NP=1 PAIR=1 SIZES="w50k" REPS=1 RESULTS="$OUT/part_pair_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
 done
 merge_rounds "$OUT" "$REPS" "$OUT/scaling_results.csv"
 merge_rounds "$OUT" "$REPS" "$OUT/scaling_pairs.csv" pair

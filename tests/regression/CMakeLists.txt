@@ -78,3 +78,13 @@ set_tests_properties(regression_bed_profile PROPERTIES LABELS regression TIMEOUT
 add_test(NAME regression_bearing_capacity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bearing_capacity.py)
 set_tests_properties(regression_bearing_capacity PROPERTIES LABELS regression TIMEOUT 60)
+
+# `dem run --step-trace` on 2 ranks (the bad-input control case, a few steps): one file per rank
+# whose rows are the run's steps and whose column sums are the summary's timers; the analysis
+# script bench/scaling/step_trace.py reads it.
+add_test(NAME regression_step_trace_np2
+         COMMAND bash -c "set -e; rm -rf step_trace; mpirun -np 2 --oversubscribe $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/good.toml --out step_trace --quiet --step-trace; /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_step_trace.py step_trace 2; /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/scaling/step_trace.py step_trace | grep -q lockstep")
+set_tests_properties(regression_step_trace_np2 PROPERTIES
+  LABELS regression
+  TIMEOUT 120
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
