@@ -327,13 +327,25 @@ int resolve_mesh_contacts(const TriMesh& mesh, std::span<const int> candidate_tr
                           const Vec3& centre, double radius, std::span<MeshContact> out,
                           double reach) {
   const int n_triangles = static_cast<int>(mesh.triangles.size());
-  std::vector<Classified> classified;
-  classified.reserve(candidate_triangles.size());
+  // Called for every wall-contact entry of every step: the scratch lists keep their storage
+  // from call to call (one set per thread), and an entry with no triangle in reach, the common
+  // case in the skin, returns before the feature rules.
+  thread_local std::vector<Classified> classified;
+  thread_local std::vector<MeshContact> kept, unique;
+  classified.clear();
+  bool any_in_reach = false;
   for (int t : candidate_triangles) {
     DEM_CHECK(t >= 0 && t < n_triangles, "candidate triangle ", t, " of mesh ", mesh.source_name);
+    // No closer than its plane: a triangle whose plane is out of reach is too (the margin covers
+    // the rounding of an edge or vertex distance), and the feature rules below find its kind
+    // without it (feature_kind_on).
+    const double plane = std::abs(mesh.normals[t].dot(centre - mesh.vertices[mesh.triangles[t][0]]));
+    if (plane * (1.0 - 1e-12) - radius >= reach) continue;
     classified.push_back(classify(mesh, t, centre, radius));
+    any_in_reach = any_in_reach || classified.back().gap < reach;
   }
-  std::vector<MeshContact> kept;
+  if (!any_in_reach) return 0;
+  kept.clear();
   for (const Classified& c : classified) {
     if (!(c.gap < reach) || suppressed(mesh, c.feature, centre, classified)) continue;
     kept.push_back({c.point, c.normal, c.gap, c.feature});
@@ -345,7 +357,7 @@ int resolve_mesh_contacts(const TriMesh& mesh, std::span<const int> candidate_tr
     return x.feature.triangle < y.feature.triangle;
   });
   const double same_point = std::max(mesh.weld_tolerance, 1e-9 * radius);
-  std::vector<MeshContact> unique;
+  unique.clear();
   for (const MeshContact& c : kept) {
     const bool duplicate = std::any_of(unique.begin(), unique.end(), [&](const MeshContact& u) {
       return (u.feature.kind == c.feature.kind && u.feature.index == c.feature.index) ||
