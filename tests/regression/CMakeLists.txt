@@ -31,9 +31,10 @@ set_tests_properties(regression_triaxial_mini PROPERTIES
 
 # The direct shear mini case (cases/direct_shear/mini_spheres.toml, one rank, ~1 min): three split
 # boxes at 25, 50, 75 kPa sheared 20 mm; check_direct_shear.py asserts the physics, the fabric
-# and a band around the recorded peak friction angle; the Fig 6-7 and fabric plots run on it.
+# and a band around the recorded peak friction angle; the Fig 6-7 and fabric plots and the
+# run comparison (compare_runs.py, the run against itself) run on it.
 add_test(NAME regression_direct_shear_mini
-         COMMAND bash -c "rm -rf direct_shear_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/direct_shear/mini_spheres.toml --out direct_shear_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_direct_shear.py direct_shear_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/direct_shear/plot_direct_shear.py direct_shear_mini/plot direct_shear_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/tools/plot_fabric.py direct_shear_mini/summary.json direct_shear_mini/fabric.png")
+         COMMAND bash -c "rm -rf direct_shear_mini && $<TARGET_FILE:dem> run ${PROJECT_SOURCE_DIR}/cases/direct_shear/mini_spheres.toml --out direct_shear_mini --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_direct_shear.py direct_shear_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/direct_shear/plot_direct_shear.py direct_shear_mini/plot direct_shear_mini && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/tools/plot_fabric.py direct_shear_mini/summary.json direct_shear_mini/fabric.png && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cases/direct_shear/compare_runs.py direct_shear_mini direct_shear_mini/summary.json | grep -q 'lower_75 .* +0.0 % .* +0.0 %'")
 set_tests_properties(regression_direct_shear_mini PROPERTIES
   LABELS regression
   TIMEOUT 600
