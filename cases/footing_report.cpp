@@ -4,10 +4,10 @@
 #include <array>
 #include <limits>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 
 #include "cases/report_helpers.hpp"
+#include "io/run_outputs.hpp"
 
 namespace dem::cases {
 
@@ -224,13 +224,12 @@ json footing_report(const io::CaseConfig& c, const ReportRowLayout& L, const cor
 
 void write_footing_curve(const std::filesystem::path& out, const json& report) {
   if (!report.contains("pressure_MPa")) return;
-  std::ofstream f(out / "report_curve.csv.partial");
-  f << "pressure_MPa,settlement_mm\n";
-  f.precision(10);
-  for (std::size_t i = 0; i < report["pressure_MPa"].size(); ++i)
-    f << report["pressure_MPa"][i].get<double>() << "," << report["settlement_mm"][i].get<double>() << "\n";
-  f.close();
-  std::filesystem::rename(out / "report_curve.csv.partial", out / "report_curve.csv");
+  io::write_text_atomically(out / "report_curve.csv", [&](std::ostream& f) {
+    f << "pressure_MPa,settlement_mm\n";
+    f.precision(10);
+    for (std::size_t i = 0; i < report["pressure_MPa"].size(); ++i)
+      f << report["pressure_MPa"][i].get<double>() << "," << report["settlement_mm"][i].get<double>() << "\n";
+  });
 }
 
 }  // namespace dem::cases

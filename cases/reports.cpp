@@ -1,13 +1,13 @@
 #include "cases/reports.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 
 #include "cases/curve_window.hpp"
 #include "cases/footing_report.hpp"
 #include "cases/report_helpers.hpp"
 #include "cases/report_rows.hpp"
+#include "io/run_outputs.hpp"
 
 namespace dem::cases {
 
@@ -281,9 +281,7 @@ json direct_shear_report(const io::CaseConfig& c, const ReportRowLayout& L, cons
 // Writes one CSV of the named curve_* arrays (equal lengths), atomically.
 void write_curve_csv(const std::filesystem::path& out, const json& report,
                      const std::vector<std::string>& columns) {
-  const auto tmp = out / "report_curve.csv.tmp";
-  {
-    std::ofstream f(tmp);
+  io::write_text_atomically(out / "report_curve.csv", [&](std::ostream& f) {
     f.precision(10);
     for (std::size_t c = 0; c < columns.size(); ++c) f << (c ? "," : "") << columns[c];
     f << "\n";
@@ -293,9 +291,7 @@ void write_curve_csv(const std::filesystem::path& out, const json& report,
         f << (c ? "," : "") << report["curve_" + columns[c]][i].get<double>();
       f << "\n";
     }
-    if (!f) throw core::RuntimeFault(core::str("cannot write ", tmp.string()));
-  }
-  std::filesystem::rename(tmp, out / "report_curve.csv");
+  });
 }
 
 }  // namespace

@@ -1,18 +1,14 @@
 #include "cases/step_trace.hpp"
 
-#include <fstream>
+#include <ostream>
 #include <string>
 
-#include "core/errors.hpp"
+#include "io/run_outputs.hpp"
 
 namespace dem::cases {
 
 void write_step_trace(const std::filesystem::path& out, const core::StageTimers& timers, int rank) {
-  const std::filesystem::path path = out / ("step_trace_rank" + std::to_string(rank) + ".csv");
-  const std::filesystem::path tmp = path.string() + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw core::RuntimeFault(core::str("cannot write ", tmp.string()));
+  io::write_text_atomically(out / ("step_trace_rank" + std::to_string(rank) + ".csv"), [&](std::ostream& f) {
     f << "step";
     for (int k = 0; k < static_cast<int>(core::Stage::kCount); ++k)
       f << ',' << core::stage_name(static_cast<core::Stage>(k)) << "_s";
@@ -22,10 +18,7 @@ void write_step_trace(const std::filesystem::path& out, const core::StageTimers&
       for (const float t : timers.trace_seconds[i]) f << ',' << t;
       f << '\n';
     }
-    f.flush();
-    if (!f) throw core::RuntimeFault(core::str("write failed: ", tmp.string()));
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 }  // namespace dem::cases

@@ -82,16 +82,21 @@ void SeriesWriter::flush() {
   if (active_) out_.flush();
 }
 
-void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& doc) {
+void write_text_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path tmp = path.string() + ".partial";
   {
     std::ofstream out(tmp, std::ios::trunc);
     if (!out) throw core::RuntimeFault(core::str("cannot write ", tmp.string()));
-    out << doc.dump(2) << '\n';
+    write(out);
     out.flush();
     if (!out) throw core::RuntimeFault(core::str("write failed: ", tmp.string()));
   }
   std::filesystem::rename(tmp, path);
+}
+
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& doc) {
+  write_text_atomically(path, [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
 }
 
 }  // namespace dem::io

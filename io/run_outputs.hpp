@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,10 @@ class SeriesWriter {
   bool active_ = false;
 };
 
+// Writes a file through `write` to PATH.partial, then renames it to PATH, so a reader never
+// sees it half-written; throws core::RuntimeFault when it cannot be written.
+void write_text_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write);
 void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& doc);
 
 }  // namespace dem::io
