@@ -38,6 +38,10 @@ for r in $(seq 1 "$REPS"); do
   [ "$SCALING" = strong ] || NP=1 PAIR=1 SIZES="w50k" REPS=1 RESULTS="$OUT/part_pair_r$r.csv" bash "$ROOT/bench/w1/run_w1.sh" || exit $?
 done
 merge_rounds "$OUT" "$REPS" "$OUT/scaling_results.csv"
-merge_rounds "$OUT" "$REPS" "$OUT/scaling_pairs.csv" pair
-python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" "$OUT/scaling_pairs.csv" |
+pairs=()
+if [ "$SCALING" != strong ]; then
+  merge_rounds "$OUT" "$REPS" "$OUT/scaling_pairs.csv" pair
+  pairs=("$OUT/scaling_pairs.csv")
+fi
+python3 "$ROOT/bench/scaling/summarize_scaling.py" "$OUT/scaling_results.csv" "${pairs[@]}" |
     tee "$OUT/scaling_summary.md"
