@@ -85,8 +85,12 @@ def servo_stage(name, comment, stresses, boxes, area, L, extra, max_time, stop_r
     return "\n".join(out) + "\n"
 
 
-def config(kind, clumps, half_rate=False):
-    """half_rate: the shear at half the velocity (the rate check, REPORT.md), same up to the shear."""
+RATE_SUFFIX = {1.0: "", 0.5: "_half_rate", 0.25: "_quarter_rate"}
+
+
+def config(kind, clumps, rate=1.0):
+    """rate: the shear velocity as a fraction of the shipped one (0.5, 0.25: the rate checks,
+    REPORT.md), the same run up to the shear."""
     mini = kind == "mini"
     scale = 0.5 if mini else 1.0
     B = L = 0.3048 * scale
@@ -98,11 +102,11 @@ def config(kind, clumps, half_rate=False):
     shear_mm = 20.0 if mini else 40.0
     # m/s (the laboratory: 0.1 mm/s). REPORT.md: phi_peak stops changing at 0.025 m/s; the mini
     # regression case shears 4x faster, which its checks allow.
-    velocity = (0.1 if mini else 0.025) * (0.5 if half_rate else 1.0)
+    velocity = (0.1 if mini else 0.025) * rate
     ramp = 0.002 / velocity   # 1 mm of slide
     prefix = "mini" if mini else "full"
     box_meshes(prefix, B, L, H, top, flange)
-    stem = f"{kind}_{'clumps' if clumps else 'spheres'}{'_half_rate' if half_rate else ''}"
+    stem = f"{kind}_{'clumps' if clumps else 'spheres'}{RATE_SUFFIX[rate]}"
     name = f"direct_shear_{stem}"
     boxes = [int(s) for s in STRESSES_KPA]
     text = [f"""# Direct shear test ({kind}, {'clumps' if clumps else 'spheres'}): the paper's section 2.2 (Figs 5-8, Table 1). Written by
@@ -213,4 +217,5 @@ if __name__ == "__main__":
         for clumps in (False, True):
             config(kind, clumps)
     for clumps in (False, True):  # the full-size rate check: 0.0125 against 0.025 m/s
-        config("full", clumps, half_rate=True)
+        config("full", clumps, rate=0.5)
+    config("full", False, rate=0.25)  # the spheres again: 0.00625 against 0.0125 m/s
