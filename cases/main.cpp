@@ -76,6 +76,14 @@ int main(int argc, char** argv) {
   // name (a checkpoint after a crash) would hang. ROMIO has no such state. A user's own choice
   // (OMPI_MCA_io set) is kept; other MPI libraries ignore the variable.
   setenv("OMPI_MCA_io", "romio321", 0);
+  // A process started without a launcher (a singleton: `dem check`, a 1-rank run) starts its
+  // own PMIx server. Its munge security component, where munge is installed (Slurm) but munged
+  // is not running, retries for 2.3 s before giving up; "native" (user ids over a local socket)
+  // serves a server and client of one user at once. Under mpirun or srun the launcher's server
+  // chose the security mode, so nothing is changed there.
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
+                        std::getenv("PMIX_RANK") != nullptr || std::getenv("PMI_RANK") != nullptr;
+  if (!launched) setenv("PMIX_MCA_psec", "native", 0);
   MPI_Init(&argc, &argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

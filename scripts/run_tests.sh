@@ -10,5 +10,8 @@ if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 export OMPI_MCA_rmaps_base_oversubscribe=true OMPI_MCA_mpi_yield_when_idle=1
+# PMIx security by user id, not munge: with munge installed (--slurm) but munged not running,
+# every mpirun would retry munge for 2.3 s (cases/main.cpp does the same for singletons).
+export PMIX_MCA_psec=native
 cd build
 ctest --output-on-failure -j2 "$@"

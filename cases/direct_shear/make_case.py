@@ -85,12 +85,22 @@ def servo_stage(name, comment, stresses, boxes, area, L, extra, max_time, stop_r
     return "\n".join(out) + "\n"
 
 
-RATE_SUFFIX = {1.0: "", 0.5: "_half_rate", 0.25: "_quarter_rate"}
+# m/s, the shipped shear velocity (the laboratory: 0.1 mm/s). REPORT.md "Shear rate": at full
+# size halving it changes the peaks by < 5 % at 0.0125 m/s for spheres and at 0.025 m/s for
+# clumps; the mini regression case shears at 0.1 m/s, which its checks allow.
+SHIPPED_VELOCITY = {("mini", False): 0.1, ("mini", True): 0.1,
+                    ("full", False): 0.0125, ("full", True): 0.025}
+# The full-size rate checks (REPORT.md), the same run up to the shear: full_<kind>_0p025.toml ...
+RATE_CHECKS = {False: [0.025, 0.00625], True: [0.0125]}
 
 
-def config(kind, clumps, rate=1.0):
-    """rate: the shear velocity as a fraction of the shipped one (0.5, 0.25: the rate checks,
-    REPORT.md), the same run up to the shear."""
+def velocity_suffix(velocity):
+    """0.00625 -> "_0p00625": the name of a rate check's config."""
+    return "_" + f"{velocity:g}".replace(".", "p")
+
+
+def config(kind, clumps, velocity=None):
+    """velocity: the shear velocity (m/s) of a rate check; None: the shipped one."""
     mini = kind == "mini"
     scale = 0.5 if mini else 1.0
     B = L = 0.3048 * scale
@@ -100,13 +110,13 @@ def config(kind, clumps, rate=1.0):
     gap = 0.15 * scale        # between the boxes along y
     count = 342 if mini else 2740
     shear_mm = 20.0 if mini else 40.0
-    # m/s (the laboratory: 0.1 mm/s). REPORT.md: phi_peak stops changing at 0.025 m/s; the mini
-    # regression case shears 4x faster, which its checks allow.
-    velocity = (0.1 if mini else 0.025) * rate
+    shipped = SHIPPED_VELOCITY[(kind, clumps)]
+    suffix = "" if velocity is None or velocity == shipped else velocity_suffix(velocity)
+    velocity = shipped if velocity is None else velocity
     ramp = 0.002 / velocity   # 1 mm of slide
     prefix = "mini" if mini else "full"
     box_meshes(prefix, B, L, H, top, flange)
-    stem = f"{kind}_{'clumps' if clumps else 'spheres'}{RATE_SUFFIX[rate]}"
+    stem = f"{kind}_{'clumps' if clumps else 'spheres'}{suffix}"
     name = f"direct_shear_{stem}"
     boxes = [int(s) for s in STRESSES_KPA]
     text = [f"""# Direct shear test ({kind}, {'clumps' if clumps else 'spheres'}): the paper's section 2.2 (Figs 5-8, Table 1). Written by
@@ -216,6 +226,6 @@ if __name__ == "__main__":
     for kind in ("mini", "full"):
         for clumps in (False, True):
             config(kind, clumps)
-    for clumps in (False, True):  # the full-size rate check: 0.0125 against 0.025 m/s
-        config("full", clumps, rate=0.5)
-    config("full", False, rate=0.25)  # the spheres again: 0.00625 against 0.0125 m/s
+    for clumps, velocities in RATE_CHECKS.items():
+        for velocity in velocities:
+            config("full", clumps, velocity)

@@ -89,3 +89,12 @@ set_tests_properties(regression_step_trace_np2 PROPERTIES
   LABELS regression
   TIMEOUT 120
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# The shipped cases: every config under cases/ passes `dem check`, and the case builders
+# (cases/*/make_case.py) reproduce the committed configs and meshes (check_shipped_cases.sh).
+add_test(NAME regression_shipped_cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_shipped_cases.sh $<TARGET_FILE:dem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(regression_shipped_cases PROPERTIES
+  LABELS regression
+  TIMEOUT 300
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
