@@ -44,21 +44,33 @@ def box_meshes(prefix, B, L, H, top, flange):
     write_stl(f"{HERE}/{prefix}_platen.stl", "platen", platen)
 
 
-MATERIALS = """[[materials]]
+# The paper's contact parameters, and those calibrate.py fitted on the mini clump cases
+# (cases/calibration/results/clumps_mini_2026-12-25.json: E* = 352.7 MPa, mu = 0.362).
+PAPER = {"emod": 318e6, "friction": 0.32}
+CALIBRATED = {"emod": 352.7e6, "friction": 0.362}
+
+
+def materials(emod, friction):
+    source = ("paper, from the triaxial calibration" if emod == PAPER["emod"]
+              else "cases/calibration/REPORT.md, fitted to E = 120 MPa")
+    note = ("paper: gives phi_peak ~ 53 deg, phi_res ~ 36 deg" if friction == PAPER["friction"]
+            else "cases/calibration/REPORT.md, fitted to phi_peak = 53 deg (mini)")
+    return f"""[[materials]]
 name = "limestone"
 density = 2650.0        # kg/m^3 (not given in the paper; MODELS.md g.2)
-emod = 318e6            # Pa, E* (paper, from the triaxial calibration)
+emod = {emod / 1e6:g}e6            # Pa, E* ({source})
 kratio = 1.5            # kn/ks (paper)
-friction = 0.32         # paper: gives phi_peak ~ 53 deg, phi_res ~ 36 deg
+friction = {friction:g}         # {note}
 local_damping = 0.7     # PFC default local damping, quasi-static
 
 [[materials]]
 name = "box"
 wall = true
-emod = 318e6
+emod = {emod / 1e6:g}e6
 kratio = 1.5
 friction = 0.0          # smooth box walls and platen
 """
+
 
 TEMPLATE = """[[templates]]
 name = "limestone"
@@ -99,8 +111,9 @@ def velocity_suffix(velocity):
     return "_" + f"{velocity:g}".replace(".", "p")
 
 
-def config(kind, clumps, velocity=None):
-    """velocity: the shear velocity (m/s) of a rate check; None: the shipped one."""
+def config(kind, clumps, velocity=None, contact=PAPER):
+    """velocity: the shear velocity (m/s) of a rate check; None: the shipped one. contact: the
+    contact parameters (PAPER, or CALIBRATED: the config's name ends in _calibrated)."""
     mini = kind == "mini"
     scale = 0.5 if mini else 1.0
     B = L = 0.3048 * scale
@@ -116,6 +129,8 @@ def config(kind, clumps, velocity=None):
     ramp = 0.002 / velocity   # 1 mm of slide
     prefix = "mini" if mini else "full"
     box_meshes(prefix, B, L, H, top, flange)
+    if contact is not PAPER:
+        suffix += "_calibrated"
     stem = f"{kind}_{'clumps' if clumps else 'spheres'}{suffix}"
     name = f"direct_shear_{stem}"
     boxes = [int(s) for s in STRESSES_KPA]
@@ -149,7 +164,7 @@ dt_safety = 0.5
 skin = 0.001
 gravity = [0.0, 0.0, -9.81]
 
-""", MATERIALS]
+""", materials(**contact)]
     if clumps:
         text.append("\n" + TEMPLATE)
     for k, y0 in zip(boxes, [i * (L + gap) for i in range(len(boxes))]):
@@ -229,3 +244,4 @@ if __name__ == "__main__":
     for clumps, velocities in RATE_CHECKS.items():
         for velocity in velocities:
             config("full", clumps, velocity)
+    config("full", True, contact=CALIBRATED)  # the mini calibration at full size and rate
